@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(ldvrig VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(LDVRIG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LDVRIG_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(LDVRIG_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Warnings are errors, in every target of ours.
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+
+if(LDVRIG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
+
+include(cmake/version.cmake)
+
+add_subdirectory(nav)
+add_subdirectory(firmware_iface)
+add_subdirectory(fixtures)
+add_subdirectory(rig)
+
+enable_testing()
+add_subdirectory(tests)
