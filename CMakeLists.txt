@@ -12,6 +12,11 @@ option(LDVRIG_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 # Warnings are errors, in every target of ours.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports -Wrestrict inside libstdc++ for ordinary std::string concatenation at -O2 and
+  # above (GCC bug 105651, fixed in 13); the warning is off there, and on for every other compiler.
+  add_compile_options(-Wno-restrict)
+endif()
 
 if(LDVRIG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

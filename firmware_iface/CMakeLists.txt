@@ -1,0 +1,1 @@
+# firmware_iface: arrives with its issue (see ../shared/DESIGN.md).

@@ -1,0 +1,25 @@
+# nav: the mathematics of ldvrig. Knows no device, no thread and no file format beyond its own
+# drive logs; uses Eigen and the standard library only.
+add_library(ldvrig_nav
+  src/alignment.cpp
+  src/csv_reader.cpp
+  src/dead_reckoning.cpp
+  src/drive_io.cpp
+  src/drive_simulator.cpp
+  src/earth.cpp
+  src/error_tracker.cpp
+  src/imu_synthesis.cpp
+  src/insmech.cpp
+  src/ldv_model.cpp
+  src/navigation_run.cpp
+  src/pure_ins.cpp
+  src/record_format.cpp
+  src/road_roughness.cpp
+  src/rotation.cpp
+  src/route.cpp
+  src/scenario.cpp
+  src/sensor_models.cpp
+  src/vehicle_motion.cpp
+)
+target_include_directories(ldvrig_nav PUBLIC include)
+target_link_libraries(ldvrig_nav PUBLIC Eigen3::Eigen)

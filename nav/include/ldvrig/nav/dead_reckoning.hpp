@@ -1,0 +1,37 @@
+#pragma once
+// Dead reckoning from the three gyros and the 2D LDV, with height and no GNSS (the paper's
+// Figs. 7 and 10): the attitude update of the mechanization, the LDV's exact inverse with the
+// given parameters rotated by phi_mz into b and by C_b_n into n, and the trapezoidal position
+// update. While the LDV's samples are invalid the last valid velocity in b is held.
+#include <filesystem>
+
+#include "ldvrig/nav/drive_io.hpp"
+#include "ldvrig/nav/ldv_model.hpp"
+#include "ldvrig/nav/navigation_run.hpp"
+
+namespace ldvrig::nav {
+
+class DeadReckoner {
+ public:
+  DeadReckoner(const NavState& start, const ImuSample& prev_sample, const LdvModel& ldv);
+  // One IMU epoch; ldv is the LDV sample for this epoch, or null to hold the last valid one.
+  void update(const ImuSample& s, const LdvSample* ldv);
+  const NavState& state() const { return cur_; }
+
+ private:
+  LdvModel ldv_;
+  NavState cur_, prev_;
+  ImuSample prev_sample_;
+  Vec3 v_b_ = Vec3::Zero();
+};
+
+struct DrCounters {
+  std::size_t ldv_samples = 0;
+  std::size_t ldv_invalid = 0;
+};
+
+// A navigator that reads ldv.csv alongside the IMU; counters are filled as it runs.
+NavigatorFactory dead_reckoning_navigator(const std::filesystem::path& drive_dir, const LdvModel& ldv,
+                                          DrCounters* counters = nullptr);
+
+}  // namespace ldvrig::nav

@@ -1,0 +1,100 @@
+#pragma once
+// Reading and writing drive folders (docs/drive-format.md). Readers stream record by record and
+// check that time strictly increases; a reader's errors name the file and line.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ldvrig/nav/csv_reader.hpp"
+#include "ldvrig/nav/record_format.hpp"
+
+namespace ldvrig::nav {
+
+template <class Record>
+class DriveReader {
+ public:
+  using Format = RecordFormat<Record>;
+
+  explicit DriveReader(const std::filesystem::path& drive_dir)
+      : csv_(drive_dir / Format::kFile, std::span<const std::string_view>(Format::kColumns)) {}
+
+  bool next(Record& out) {
+    if (!csv_.next(values_)) return false;
+    try {
+      out = Format::from(values_);
+    } catch (const std::invalid_argument& e) {
+      csv_.fail(e.what());
+    }
+    if (has_last_ && !(out.t > last_t_))
+      csv_.fail("time goes backwards or repeats: t = " + std::to_string(out.t) + " after " + std::to_string(last_t_));
+    has_last_ = true;
+    last_t_ = out.t;
+    return true;
+  }
+
+  const CsvReader& csv() const { return csv_; }
+
+ private:
+  CsvReader csv_;
+  std::array<double, Format::kColumns.size()> values_{};
+  bool has_last_ = false;
+  double last_t_ = 0.0;
+};
+
+// Reads a whole (small) file: DGPS fixes and truth are read into memory, IMU and LDV streamed.
+template <class Record>
+std::vector<Record> read_all(const std::filesystem::path& drive_dir) {
+  DriveReader<Record> reader(drive_dir);
+  std::vector<Record> out;
+  Record r;
+  while (reader.next(r)) out.push_back(r);
+  return out;
+}
+
+// Writes one drive file, numbers in their shortest exact decimal form.
+template <class Record>
+class CsvRecordWriter {
+ public:
+  using Format = RecordFormat<Record>;
+  explicit CsvRecordWriter(const std::filesystem::path& drive_dir);
+  void write(const Record& r);
+  void close();  // flushes, and throws if anything failed to reach the disk
+
+ private:
+  std::filesystem::path path_;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+  std::string line_;
+};
+
+// Receives the records of a drive as the simulator makes them.
+class DriveSink {
+ public:
+  virtual ~DriveSink() = default;
+  virtual void imu(const ImuSample& s) = 0;
+  virtual void ldv(const LdvSample& s) = 0;
+  virtual void gnss(const GnssFix& f) = 0;
+  virtual void truth(const TruthSample& s) = 0;
+};
+
+// Writes imu.csv, ldv.csv, gnss.csv and truth.csv into a folder (created if missing).
+class DriveWriter final : public DriveSink {
+ public:
+  explicit DriveWriter(const std::filesystem::path& drive_dir);
+  void imu(const ImuSample& s) override { imu_.write(s); }
+  void ldv(const LdvSample& s) override { ldv_.write(s); }
+  void gnss(const GnssFix& f) override { gnss_.write(f); }
+  void truth(const TruthSample& s) override { truth_.write(s); }
+  void close();
+
+ private:
+  CsvRecordWriter<ImuSample> imu_;
+  CsvRecordWriter<LdvSample> ldv_;
+  CsvRecordWriter<GnssFix> gnss_;
+  CsvRecordWriter<TruthSample> truth_;
+};
+
+}  // namespace ldvrig::nav

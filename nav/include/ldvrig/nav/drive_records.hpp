@@ -1,0 +1,27 @@
+#pragma once
+// The records of a drive, one per line of its CSV files (docs/drive-format.md).
+#include "ldvrig/nav/nav_state.hpp"
+
+namespace ldvrig::nav {
+
+struct LdvSample {
+  double t = 0.0;
+  double v1 = 0.0;  // m/s, line-of-sight speed of probe 1
+  double v2 = 0.0;  // m/s, probe 2
+  bool valid = true;
+};
+
+struct GnssFix {
+  double t = 0.0;
+  Geodetic pos;
+  Vec3 sigma_enu = Vec3::Zero();  // m, 1-sigma east, north, up
+};
+
+struct TruthSample {
+  double t = 0.0;
+  Geodetic pos;
+  Vec3 v_n = Vec3::Zero();
+  Euler attitude;  // of b
+};
+
+}  // namespace ldvrig::nav

@@ -1,0 +1,22 @@
+#pragma once
+// Simulates a whole drive of a scenario: the true trajectory, error-free IMU increments from the
+// inverse mechanization, the sensor errors on top, and the records streamed to a sink.
+#include <functional>
+
+#include "ldvrig/nav/drive_io.hpp"
+#include "ldvrig/nav/scenario.hpp"
+
+namespace ldvrig::nav {
+
+struct SimulationSummary {
+  double duration_s = 0.0;
+  double distance_m = 0.0;
+  ImuErrors imu_errors;  // as drawn
+  std::size_t imu_samples = 0, ldv_samples = 0, gnss_fixes = 0, truth_samples = 0;
+};
+
+// progress(fraction) is called about a hundred times over the run.
+SimulationSummary simulate_drive(const ScenarioConfig& config, DriveSink& sink,
+                                 const std::function<void(double)>& progress = {});
+
+}  // namespace ldvrig::nav

@@ -1,0 +1,45 @@
+#pragma once
+// The WGS-84 Earth: radii of curvature, normal gravity with height, Earth rate and transport
+// rate, all in the local level East-North-Up frame n.
+#include "ldvrig/nav/rotation.hpp"
+
+namespace ldvrig::nav {
+
+namespace wgs84 {
+inline constexpr double kSemiMajor = 6378137.0;                  // m
+inline constexpr double kFlattening = 1.0 / 298.257223563;
+inline constexpr double kEcc2 = kFlattening * (2.0 - kFlattening);
+inline constexpr double kEarthRate = 7.2921151467e-5;             // rad/s
+inline constexpr double kGM = 3.986004418e14;                     // m^3/s^2
+}  // namespace wgs84
+
+// Geodetic position: latitude and longitude in rad, height above the ellipsoid in m.
+struct Geodetic {
+  double lat = 0.0;
+  double lon = 0.0;
+  double h = 0.0;
+};
+
+struct Radii {
+  double meridian = 0.0;  // R_M, north-south
+  double normal = 0.0;    // R_N, east-west (prime vertical)
+};
+
+Radii radii_of_curvature(double lat);
+
+// Somigliana's normal gravity on the ellipsoid with the second-order free-air correction.
+double normal_gravity(double lat, double h);
+
+// Earth rate in n: (0, w cos L, w sin L).
+Vec3 earth_rate_n(double lat);
+
+// Rotation of n relative to e caused by moving over the curved Earth at v_n (ENU).
+Vec3 transport_rate_n(const Geodetic& p, const Vec3& v_n);
+
+// East, north, up offset of b relative to a, in m, on the local tangent at a (small offsets).
+Vec3 enu_offset(const Geodetic& a, const Geodetic& b);
+
+// Displaces a position by a small ENU offset in m (inverse of enu_offset to first order).
+Geodetic displace(const Geodetic& p, const Vec3& enu);
+
+}  // namespace ldvrig::nav

@@ -1,0 +1,62 @@
+#pragma once
+// Strapdown mechanization in ENU from angle and velocity increments: two-sample coning and
+// sculling corrections, the rotation of the navigation frame over each interval, normal
+// gravity with height, Coriolis and transport rate. The order within one update is that of
+// KF-GINS: velocity (with mid-interval terms extrapolated from the two previous epochs), then
+// position (trapezoidal), then attitude (with mid-interval terms from the new position).
+//
+// The simulator inverts exactly these steps to synthesise its IMU increments, so the pieces
+// are public: one algorithm, used forwards and backwards.
+#include "ldvrig/nav/nav_state.hpp"
+
+namespace ldvrig::nav {
+
+// What the n frame does at a position and velocity: Earth rate, transport rate, gravity, and
+// the velocity itself (for the Coriolis term).
+struct FrameRates {
+  Vec3 omega_ie_n;
+  Vec3 omega_en_n;
+  Vec3 gravity_n;
+  Vec3 v_n;
+};
+FrameRates frame_rates(const Geodetic& p, const Vec3& v_n);
+
+// Mid-interval position and velocity extrapolated from the last two epochs (1.5 a - 0.5 b).
+FrameRates extrapolated_mid_rates(const NavState& last, const NavState& before_last);
+// Mid-interval position and velocity interpolated between two epochs.
+FrameRates interpolated_mid_rates(const NavState& a, const NavState& b);
+
+// Body rotation vector over the interval with the two-sample coning correction.
+Vec3 coned_rotation(const ImuSample& prev, const ImuSample& cur);
+// Specific-force velocity increment in b with rotation and two-sample sculling corrections.
+Vec3 sculled_velocity(const ImuSample& prev, const ImuSample& cur);
+
+// v_k from v_{k-1}: the specific-force increment rotated into n (with the half rotation of n
+// over the interval), plus gravity and Coriolis over dt.
+Vec3 velocity_update(const NavState& last, const FrameRates& mid, const Vec3& dv_b, double dt);
+// Trapezoidal position update from the velocities at both ends of the interval.
+Geodetic position_update(const Geodetic& p, const Vec3& v_prev, const Vec3& v_cur, double dt);
+// q_k = q(n(k-1) -> n(k)) * q_{k-1} * q(b(k) -> b(k-1)).
+Quat attitude_update(const Quat& q_b_n, const Vec3& body_rotation, const FrameRates& mid, double dt);
+
+// The mechanization as a running integrator.
+class Strapdown {
+ public:
+  // prev_sample: the IMU sample that ended at initial.t, if known (for coning and sculling).
+  explicit Strapdown(const NavState& initial, const ImuSample& prev_sample = {});
+
+  // Advances to sample.t; sample must be later than the current state.
+  void update(const ImuSample& sample);
+
+  const NavState& state() const { return cur_; }
+  // Replaces the current state (closed-loop corrections, vertical channel aiding); the
+  // extrapolation history keeps the previous epoch.
+  void set_state(const NavState& s) { cur_ = s; }
+
+ private:
+  NavState cur_;
+  NavState prev_;
+  ImuSample prev_sample_;
+};
+
+}  // namespace ldvrig::nav

@@ -1,0 +1,63 @@
+#pragma once
+// One navigation run over a drive folder: static alignment over the first static_s seconds,
+// then a navigator (pure INS, dead reckoning, ...) over the rest of the IMU stream, with its
+// position errors against DGPS and, where the drive has it, against the truth.
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "ldvrig/nav/alignment.hpp"
+#include "ldvrig/nav/error_tracker.hpp"
+
+namespace ldvrig::nav {
+
+struct DriveReferences {
+  std::vector<GnssFix> gnss;
+  std::vector<TruthSample> truth;  // empty for a real drive
+};
+DriveReferences load_references(const std::filesystem::path& drive_dir);
+
+struct NavRunOptions {
+  double static_s = 780.0;
+  AlignmentOptions alignment;
+  double series_interval_s = 1.0;  // spacing of the error time series
+};
+
+struct ErrorSeriesRow {
+  double t = 0.0;
+  std::optional<PositionError> dgps;
+  std::optional<PositionError> truth;
+};
+
+struct ErrorSummary {
+  double max_horizontal_m = 0.0;
+  double max_altitude_m = 0.0;
+  std::size_t epochs = 0;
+};
+
+struct NavRunResult {
+  AlignmentResult alignment;
+  ErrorSummary vs_dgps;
+  std::optional<ErrorSummary> vs_truth;
+  double distance_m = 0.0;  // path length of the solution after alignment
+  std::optional<double> truth_distance_m;  // path length of the truth over the same time
+  double duration_s = 0.0;  // navigated time after alignment
+  std::vector<ErrorSeriesRow> series;
+};
+
+class Navigator {
+ public:
+  virtual ~Navigator() = default;
+  virtual void update(const ImuSample& s) = 0;
+  virtual const NavState& state() const = 0;
+};
+
+using NavigatorFactory = std::function<std::unique_ptr<Navigator>(const AlignmentResult&, const DriveReferences&)>;
+
+// progress(fraction) is called now and then; the drive's IMU must cover the static period.
+NavRunResult run_navigation(const std::filesystem::path& drive_dir, const NavRunOptions& options,
+                            const NavigatorFactory& make_navigator, const std::function<void(double)>& progress = {});
+
+}  // namespace ldvrig::nav

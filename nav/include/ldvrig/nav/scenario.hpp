@@ -1,0 +1,44 @@
+#pragma once
+// Simulated drives: the scenarios and every value a user may override.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ldvrig/nav/road_roughness.hpp"
+#include "ldvrig/nav/route.hpp"
+#include "ldvrig/nav/sensor_models.hpp"
+
+namespace ldvrig::nav {
+
+struct ScenarioConfig {
+  std::string name = "paper";
+  std::uint64_t seed = 1;
+  Geodetic start;                 // rad, rad, m
+  double initial_yaw_deg = 30.0;
+  double static_s = 780.0;        // standing still at the start, for alignment
+  double speed_scale = 1.0;       // multiplies every driving speed of the route
+  double imu_hz = 100.0;
+  double truth_hz = 10.0;
+  ImuSpec imu;
+  LdvSimSpec ldv;
+  GnssSpec gnss;
+  RoughnessSpec roughness;
+  double load_change_deg = 0.3;   // body pitch step when the load changes at the far end
+};
+
+// Known scenario names: "paper" (the seed experiment: 13 min static, out and back, 55.6 km in
+// about 2.1 h near 28.2 N 112.9 E), "short" (2 min static, a 10-minute loop for tests) and
+// "straight" (one straight road at constant speed: no turns, no speed changes).
+std::vector<std::string> scenario_names();
+ScenarioConfig scenario_defaults(const std::string& name);  // throws std::invalid_argument
+
+// Zeroes every sensor error: biases, noise, LDV errors, DGPS noise, dropouts.
+void make_error_free(ScenarioConfig& c);
+
+struct ScenarioRoute {
+  Route route;
+  std::vector<LoadChange> loads;
+};
+ScenarioRoute build_route(const ScenarioConfig& c);
+
+}  // namespace ldvrig::nav

@@ -1,0 +1,93 @@
+#pragma once
+// What the simulated sensors add to the truth: IMU biases and random walks, LDV errors, noise
+// and dropouts, DGPS noise, outages and outliers. Specs are in the units of data sheets; each
+// model draws from its own random stream so that changing one sensor leaves the others alone.
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "ldvrig/nav/drive_records.hpp"
+#include "ldvrig/nav/ldv_model.hpp"
+
+namespace ldvrig::nav {
+
+struct ImuSpec {
+  double gyro_bias_deg_h = 0.003;   // per axis, magnitude; sign drawn per axis from the seed
+  double accel_bias_ug = 50.0;      // per axis, magnitude; sign drawn per axis
+  double arw_deg_rth = 0.0005;      // angle random walk, deg/sqrt(h) (ring-laser gyro class)
+  double vrw_ug_rthz = 10.0;        // velocity random walk, ug/sqrt(Hz) (quartz accelerometer class)
+};
+
+// The IMU errors as drawn for one drive.
+struct ImuErrors {
+  Vec3 gyro_bias = Vec3::Zero();   // rad/s
+  Vec3 accel_bias = Vec3::Zero();  // m/s^2
+  double arw = 0.0;                // rad/sqrt(s)
+  double vrw = 0.0;                // m/s/sqrt(s)
+};
+
+class ImuErrorModel {
+ public:
+  ImuErrorModel(const ImuSpec& spec, std::uint64_t seed);
+  const ImuErrors& errors() const { return errors_; }
+  ImuSample apply(const ImuSample& exact, double dt);
+
+ private:
+  ImuErrors errors_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_{0.0, 1.0};
+};
+
+struct LdvSimSpec {
+  LdvErrors truth;                      // phi_mz, dtheta1, dtheta2 (rad), scale
+  double theta_d = kDesignInclinationRad;
+  double noise_mps = 0.003;             // white noise per probe and sample
+  double dropout_fraction = 0.0;        // share of samples marked invalid
+  double dropout_mean_samples = 20.0;   // mean length of a dropout burst
+  Vec3 lever_arm_b = Vec3::Zero();      // m, LDV relative to the IMU, in b
+  double rate_hz = 100.0;
+};
+
+class LdvSimulator {
+ public:
+  LdvSimulator(const LdvSimSpec& spec, std::uint64_t seed);
+  // velocity_m: velocity of the ground point under the LDV relative to it, in m.
+  LdvSample sample(double t, const Vec3& velocity_m);
+
+ private:
+  LdvSimSpec spec_;
+  LdvModel model_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  bool in_dropout_ = false;
+};
+
+struct GnssOutage {
+  double start_s = 0.0;
+  double duration_s = 0.0;
+};
+
+struct GnssSpec {
+  double rate_hz = 10.0;
+  double sigma_horizontal_m = 0.1;
+  double sigma_up_m = 0.02;
+  std::vector<GnssOutage> outages;
+  double outlier_fraction = 0.0;
+  double outlier_m = 20.0;
+};
+
+class GnssSimulator {
+ public:
+  GnssSimulator(const GnssSpec& spec, std::uint64_t seed);
+  bool in_outage(double t) const;
+  GnssFix fix(double t, const Geodetic& truth);
+
+ private:
+  GnssSpec spec_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+};
+
+}  // namespace ldvrig::nav

@@ -1,0 +1,47 @@
+#include "ldvrig/nav/earth.hpp"
+
+#include <cmath>
+
+namespace ldvrig::nav {
+
+Radii radii_of_curvature(double lat) {
+  const double s = std::sin(lat);
+  const double w2 = 1.0 - wgs84::kEcc2 * s * s;
+  const double w = std::sqrt(w2);
+  return {wgs84::kSemiMajor * (1.0 - wgs84::kEcc2) / (w2 * w), wgs84::kSemiMajor / w};
+}
+
+double normal_gravity(double lat, double h) {
+  constexpr double kGammaEquator = 9.7803253359;
+  constexpr double kSomiglianaK = 0.00193185265241;
+  constexpr double a = wgs84::kSemiMajor;
+  constexpr double f = wgs84::kFlattening;
+  constexpr double b = a * (1.0 - f);
+  constexpr double m = wgs84::kEarthRate * wgs84::kEarthRate * a * a * b / wgs84::kGM;
+  const double s2 = std::sin(lat) * std::sin(lat);
+  const double g0 = kGammaEquator * (1.0 + kSomiglianaK * s2) / std::sqrt(1.0 - wgs84::kEcc2 * s2);
+  return g0 * (1.0 - 2.0 / a * (1.0 + f + m - 2.0 * f * s2) * h + 3.0 * h * h / (a * a));
+}
+
+Vec3 earth_rate_n(double lat) {
+  return {0.0, wgs84::kEarthRate * std::cos(lat), wgs84::kEarthRate * std::sin(lat)};
+}
+
+Vec3 transport_rate_n(const Geodetic& p, const Vec3& v_n) {
+  const Radii r = radii_of_curvature(p.lat);
+  const double rn = r.normal + p.h;
+  return {-v_n.y() / (r.meridian + p.h), v_n.x() / rn, v_n.x() * std::tan(p.lat) / rn};
+}
+
+Vec3 enu_offset(const Geodetic& a, const Geodetic& b) {
+  const Radii r = radii_of_curvature(a.lat);
+  return {(b.lon - a.lon) * (r.normal + a.h) * std::cos(a.lat), (b.lat - a.lat) * (r.meridian + a.h), b.h - a.h};
+}
+
+Geodetic displace(const Geodetic& p, const Vec3& enu) {
+  const Radii r = radii_of_curvature(p.lat);
+  return {p.lat + enu.y() / (r.meridian + p.h), p.lon + enu.x() / ((r.normal + p.h) * std::cos(p.lat)),
+          p.h + enu.z()};
+}
+
+}  // namespace ldvrig::nav

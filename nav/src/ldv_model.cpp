@@ -1,0 +1,64 @@
+#include "ldvrig/nav/ldv_model.hpp"
+
+#include <cmath>
+
+namespace ldvrig::nav {
+
+LdvModel::LdvModel(const LdvErrors& errors, double theta_d) : errors_(errors), theta_d_(theta_d) {}
+
+ProbeSpeeds LdvModel::probe_speeds(const Vec3& v_m) const {
+  const double gain = 1.0 + errors_.scale;
+  return {gain * (v_m.y() * std::cos(theta1()) + v_m.z() * std::sin(theta1())),
+          gain * (v_m.y() * std::cos(theta2()) - v_m.z() * std::sin(theta2()))};
+}
+
+Vec2 LdvModel::velocity_m(const ProbeSpeeds& s) const {
+  const double c1 = std::cos(theta1()), s1 = std::sin(theta1());
+  const double c2 = std::cos(theta2()), s2 = std::sin(theta2());
+  const double gain = 1.0 + errors_.scale;
+  // [v1; v2] = gain * [c1 s1; c2 -s2] [vy; vz]; determinant -(c1 s2 + c2 s1) = -sin(theta1 + theta2).
+  const double det = -(c1 * s2 + c2 * s1);
+  const double u1 = s.v1 / gain, u2 = s.v2 / gain;
+  return {(-s2 * u1 - s1 * u2) / det, (-c2 * u1 + c1 * u2) / det};
+}
+
+Vec3 LdvModel::velocity_b(const ProbeSpeeds& s) const {
+  const Vec2 v = velocity_m(s);
+  return rot_z(errors_.phi_mz) * Vec3(0.0, v.x(), v.y());
+}
+
+double speed_from_doppler(double f_doppler_hz, double wavelength_m) { return 0.5 * wavelength_m * f_doppler_hz; }
+double doppler_from_speed(double speed_mps, double wavelength_m) { return 2.0 * speed_mps / wavelength_m; }
+
+Eigen::Matrix2d c_theta(const Vec2& v, double theta_d) {
+  const double t = std::tan(theta_d);
+  const double vy = v.x(), vz = v.y();
+  Eigen::Matrix2d j;
+  j << -0.5 * t * vy + 0.5 * vz, -0.5 * t * vy - 0.5 * vz,
+       -0.5 * vy + 0.5 * vz / t, 0.5 * vy + 0.5 * vz / t;
+  return j;
+}
+
+Eigen::Matrix2d paper_c_theta(const Vec2& v, double theta_d) {
+  // Probe speeds at the design inclination, as the paper's formula is written in them.
+  const ProbeSpeeds s = LdvModel({}, theta_d).probe_speeds(Vec3(0.0, v.x(), v.y()));
+  const double cot2 = 1.0 / std::tan(2.0 * theta_d);
+  const double sd = std::sin(theta_d), cd = std::cos(theta_d);
+  Eigen::Matrix2d j;
+  j << -cot2 * v.x() + s.v2 / (2.0 * sd), -cot2 * v.x() + s.v1 / (2.0 * sd),
+       -cot2 * v.y() + s.v2 / (2.0 * cd), -cot2 * v.y() - s.v1 / (2.0 * cd);
+  return j;
+}
+
+LdvErrorJacobians ldv_error_jacobians(const Mat3& C_b_n, const Vec3& v_m, double theta_d) {
+  LdvErrorJacobians j;
+  const Vec3 v_n = C_b_n * v_m;
+  j.d_attitude = skew(v_n);
+  j.d_phi_mz = C_b_n * v_m.cross(Vec3::UnitZ());
+  Eigen::Matrix<double, 3, 2> c = Eigen::Matrix<double, 3, 2>::Zero();
+  c.bottomRows<2>() = c_theta(Vec2(v_m.y(), v_m.z()), theta_d);
+  j.d_dtheta = C_b_n * c;
+  return j;
+}
+
+}  // namespace ldvrig::nav

@@ -1,0 +1,35 @@
+#pragma once
+// The subcommands of ldvrig. Each add_* registers its subcommand and the work it runs; the
+// run_* functions are shared between commands (the paper reproduction runs the others).
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "ldvrig/nav/scenario.hpp"
+
+namespace ldvrig::app {
+
+struct GlobalOptions {
+  bool quiet = false;
+  std::string command_line;
+};
+
+void add_sim_drive_command(CLI::App& app, const GlobalOptions& global);
+void add_ins_command(CLI::App& app, const GlobalOptions& global);
+void add_dr_command(CLI::App& app, const GlobalOptions& global);
+void add_paper_command(CLI::App& app, const GlobalOptions& global);
+
+// Writes a simulated drive folder (CSV files and drive.json); returns drive.json's content.
+nlohmann::json run_sim_drive(const nav::ScenarioConfig& config, const std::filesystem::path& out,
+                             const GlobalOptions& global);
+// Pure INS over a drive; writes out (JSON) and its error series; returns the JSON.
+nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem::path& out,
+                       std::optional<double> static_s, const GlobalOptions& global);
+// Dead reckoning with the design values (no calib) or the parameters of a calib.json.
+nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<std::filesystem::path>& calib,
+                      const std::filesystem::path& out, std::optional<double> static_s, const GlobalOptions& global);
+
+}  // namespace ldvrig::app

@@ -1,0 +1,115 @@
+// ldvrig ins and ldvrig dr: pure inertial navigation and LDV dead reckoning over a drive.
+#include <fmt/format.h>
+
+#include <numbers>
+
+#include "commands.hpp"
+#include "ldvrig/nav/dead_reckoning.hpp"
+#include "ldvrig/nav/pure_ins.hpp"
+#include "ldvrig/rig/drive_metadata.hpp"
+#include "ldvrig/rig/json_file.hpp"
+#include "ldvrig/rig/nav_outputs.hpp"
+#include "ldvrig/rig/progress_bar.hpp"
+
+namespace ldvrig::app {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+nav::NavRunOptions run_options(const rig::DriveInfo& info, std::optional<double> static_s) {
+  nav::NavRunOptions o;
+  o.static_s = static_s.value_or(info.static_s);
+  return o;
+}
+
+nlohmann::json finish(nlohmann::json j, const nav::NavRunResult& r, const std::filesystem::path& out) {
+  const std::filesystem::path csv = rig::series_path_for(out);
+  j["series_csv"] = csv.filename().string();
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  rig::write_error_series(csv, r.series);
+  rig::write_json_file(out, j);
+  return j;
+}
+
+void print_summary(const char* what, const nlohmann::json& j, const std::filesystem::path& out) {
+  fmt::print("{}: max horizontal error {:.2f} m, max altitude error {:.2f} m (against DGPS) over {:.1f} km",
+             what, j["max_horizontal_error_m"].get<double>(), j["max_altitude_error_m"].get<double>(),
+             j["distance_m"].get<double>() / 1000.0);
+  if (j.contains("max_horizontal_error_truth_m"))
+    fmt::print("; against truth {:.2f} m, {:.2f} m", j["max_horizontal_error_truth_m"].get<double>(),
+               j["max_altitude_error_truth_m"].get<double>());
+  fmt::print("\n  wrote {} and {}\n", out.string(), j["series_csv"].get<std::string>());
+}
+}  // namespace
+
+nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem::path& out, std::optional<double> static_s,
+                       const GlobalOptions& global) {
+  const rig::DriveInfo info = rig::read_drive_info(drive);
+  rig::ProgressBar bar("ins", !global.quiet);
+  const nav::NavRunResult r = nav::run_navigation(drive, run_options(info, static_s), nav::pure_ins_navigator(),
+                                                  [&](double f) { bar.update(f); });
+  bar.finish();
+  nlohmann::json j = rig::nav_run_json(r, drive);
+  j["command"] = "ins";
+  j["vertical_channel"] = "height and vertical velocity from the truth where the drive has it, else from DGPS";
+  return finish(j, r, out);
+}
+
+nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<std::filesystem::path>& calib,
+                      const std::filesystem::path& out, std::optional<double> static_s, const GlobalOptions& global) {
+  const rig::DriveInfo info = rig::read_drive_info(drive);
+  const nav::LdvErrors params = calib ? rig::read_calibration(*calib) : nav::LdvErrors{};
+  nav::DrCounters counters;
+  rig::ProgressBar bar("dr", !global.quiet);
+  const nav::NavRunResult r = nav::run_navigation(drive, run_options(info, static_s),
+                                                  nav::dead_reckoning_navigator(drive, nav::LdvModel(params, info.theta_d), &counters),
+                                                  [&](double f) { bar.update(f); });
+  bar.finish();
+  nlohmann::json j = rig::nav_run_json(r, drive);
+  j["command"] = "dr";
+  j["ldv"] = rig::calibration_json(params);
+  j["ldv"]["theta_d_deg"] = info.theta_d / kDeg;
+  j["ldv"]["source"] = calib ? std::filesystem::absolute(*calib).string() : std::string("design values");
+  j["ldv_samples"] = counters.ldv_samples;
+  j["ldv_invalid_samples"] = counters.ldv_invalid;
+  return finish(j, r, out);
+}
+
+void add_ins_command(CLI::App& app, const GlobalOptions& global) {
+  struct Args {
+    std::filesystem::path drive, out = "ins.json";
+    std::optional<double> static_s;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "ins",
+      "Static alignment, then pure inertial navigation over a drive (paper Fig. 5).\n"
+      "Writes OUT (JSON: max_horizontal_error_m against DGPS, max_horizontal_error_truth_m with truth)\n"
+      "and OUT's error time series as <stem>_errors.csv beside it.");
+  cmd->add_option("drive", a->drive, "Drive folder")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--out", a->out, "JSON summary to write")->capture_default_str();
+  cmd->add_option("--static-s", a->static_s, "Alignment period (default: drive.json's static_s, else 780)")->check(CLI::PositiveNumber);
+  cmd->callback([a, &global] { print_summary("ins", run_ins(a->drive, a->out, a->static_s, global), a->out); });
+}
+
+void add_dr_command(CLI::App& app, const GlobalOptions& global) {
+  struct Args {
+    std::filesystem::path drive, out = "dr.json";
+    std::optional<std::filesystem::path> calib;
+    std::optional<double> static_s;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "dr",
+      "Dead reckoning from the gyros and the 2D LDV, with height, no GNSS (paper Figs. 7 and 10).\n"
+      "Without --calib the LDV's design values; with it the calibrated parameters. Writes OUT (JSON:\n"
+      "max_horizontal_error_m, max_altitude_error_m, distance_m, and the same with _truth appended where\n"
+      "the drive has truth) and its error time series as <stem>_errors.csv beside it.");
+  cmd->add_option("drive", a->drive, "Drive folder")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--calib", a->calib, "calib.json with phi_mz_deg, dtheta1_deg, dtheta2_deg")->check(CLI::ExistingFile);
+  cmd->add_option("--out", a->out, "JSON summary to write")->capture_default_str();
+  cmd->add_option("--static-s", a->static_s, "Alignment period (default: drive.json's static_s, else 780)")->check(CLI::PositiveNumber);
+  cmd->callback([a, &global] { print_summary("dr", run_dr(a->drive, a->calib, a->out, a->static_s, global), a->out); });
+}
+
+}  // namespace ldvrig::app

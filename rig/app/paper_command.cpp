@@ -1,0 +1,78 @@
+// ldvrig paper: the paper's experiment, reproduced on a simulated drive, with its figures.
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "ldvrig/rig/drive_metadata.hpp"
+#include "ldvrig/rig/json_file.hpp"
+
+namespace ldvrig::app {
+
+namespace {
+
+struct PaperArgs {
+  std::uint64_t seed = 1;
+  std::filesystem::path out = "paper-run";
+  bool floor = false;
+};
+
+double num(const nlohmann::json& j, const char* key) { return j.at(key).get<double>(); }
+
+void run_paper(const PaperArgs& a, const GlobalOptions& global) {
+  nav::ScenarioConfig c = nav::scenario_defaults("paper");
+  c.seed = a.seed;
+  const std::filesystem::path drive = a.out / "drive";
+  const nlohmann::json meta = run_sim_drive(c, drive, global);
+
+  const nlohmann::json ins = run_ins(drive, a.out / "ins.json", std::nullopt, global);
+  const nlohmann::json dr_design = run_dr(drive, std::nullopt, a.out / "dr_design.json", std::nullopt, global);
+  const std::filesystem::path calib_true = a.out / "calib_true.json";
+  rig::write_json_file(calib_true, rig::calibration_json(c.ldv.truth));
+  const nlohmann::json dr_true = run_dr(drive, calib_true, a.out / "dr_true.json", std::nullopt, global);
+
+  std::optional<nlohmann::json> floor_ins, floor_dr;
+  if (a.floor) {
+    nav::ScenarioConfig f = c;
+    nav::make_error_free(f);
+    const std::filesystem::path fdrive = a.out / "drive_error_free";
+    run_sim_drive(f, fdrive, global);
+    floor_ins = run_ins(fdrive, a.out / "floor_ins.json", std::nullopt, global);
+    floor_dr = run_dr(fdrive, std::nullopt, a.out / "floor_dr.json", std::nullopt, global);
+  }
+
+  const nlohmann::json& route = meta["truth"]["route"];
+  fmt::print("\nPaper scenario, seed {}: {:.1f} km in {:.2f} h (paper: 55.6 km, 2.1 h)\n", a.seed,
+             route["distance_m"].get<double>() / 1000.0, route["duration_s"].get<double>() / 3600.0);
+  fmt::print("{:<44} {:>12} {:>12} {:>10}\n", "figure (max over the drive)", "vs DGPS [m]", "vs truth [m]", "paper [m]");
+  const auto row = [](const std::string& name, double dgps, double truth, const std::string& paper) {
+    fmt::print("{:<44} {:>12.2f} {:>12.2f} {:>10}\n", name, dgps, truth, paper);
+  };
+  if (floor_ins) {
+    row("floor: pure INS, error-free sensors, horiz.", num(*floor_ins, "max_horizontal_error_m"), num(*floor_ins, "max_horizontal_error_truth_m"), "-");
+    row("floor: DR, error-free gyros and LDV, horiz.", num(*floor_dr, "max_horizontal_error_m"), num(*floor_dr, "max_horizontal_error_truth_m"), "-");
+    row("floor: DR, error-free gyros and LDV, alt.", num(*floor_dr, "max_altitude_error_m"), num(*floor_dr, "max_altitude_error_truth_m"), "-");
+  }
+  row("pure INS, horizontal (Fig. 5)", num(ins, "max_horizontal_error_m"), num(ins, "max_horizontal_error_truth_m"), "1020");
+  row("DR, design values, horizontal (Fig. 7a)", num(dr_design, "max_horizontal_error_m"), num(dr_design, "max_horizontal_error_truth_m"), "236");
+  row("DR, design values, altitude (Fig. 7b)", num(dr_design, "max_altitude_error_m"), num(dr_design, "max_altitude_error_truth_m"), "559");
+  row("DR, true parameters, horizontal (Fig. 10a)", num(dr_true, "max_horizontal_error_m"), num(dr_true, "max_horizontal_error_truth_m"), "5.5");
+  row("DR, true parameters, altitude (Fig. 10b)", num(dr_true, "max_altitude_error_m"), num(dr_true, "max_altitude_error_truth_m"), "0.36");
+  fmt::print("(the paper's Fig. 10 used its calibrated parameters; 'true parameters' is the floor that calibration can reach)\n");
+  fmt::print("outputs in {}\n", a.out.string());
+}
+
+}  // namespace
+
+void add_paper_command(CLI::App& app, const GlobalOptions& global) {
+  auto a = std::make_shared<PaperArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "paper",
+      "Reproduce the paper's experiment on a simulated drive and print its figures: simulate the paper\n"
+      "scenario, then pure INS, DR with the design values and DR with the true LDV parameters.\n"
+      "Writes OUT/drive/, OUT/ins.json, OUT/dr_design.json, OUT/dr_true.json (each with _errors.csv).");
+  cmd->add_option("--seed", a->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--out", a->out, "Output folder")->capture_default_str();
+  cmd->add_flag("--floor", a->floor, "Also simulate the error-free drive and report the simulator's floor");
+  cmd->callback([a, &global] { run_paper(*a, global); });
+}
+
+}  // namespace ldvrig::app

@@ -1,0 +1,146 @@
+// ldvrig sim-drive: writes a simulated drive folder.
+#include <fmt/format.h>
+
+#include <numbers>
+
+#include "commands.hpp"
+#include "ldvrig/nav/drive_simulator.hpp"
+#include "ldvrig/rig/drive_metadata.hpp"
+#include "ldvrig/rig/json_file.hpp"
+#include "ldvrig/rig/progress_bar.hpp"
+
+namespace ldvrig::app {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Every value of a scenario that the command line may override; unset ones keep the scenario's.
+struct Overrides {
+  std::string scenario = "paper";
+  std::uint64_t seed = 1;
+  std::filesystem::path out;
+  bool error_free = false;
+  std::optional<double> lat_deg, lon_deg, height_m, yaw_deg, static_s, speed_scale, imu_hz, truth_hz;
+  std::optional<double> phi_mz_deg, dtheta1_deg, dtheta2_deg, ldv_scale, ldv_noise, ldv_dropout, ldv_rate;
+  std::optional<std::vector<double>> lever_arm;
+  std::optional<double> gyro_bias, accel_bias, arw, vrw;
+  std::optional<double> gnss_sigma_h, gnss_sigma_u, gnss_rate, outlier_fraction, outlier_m;
+  std::vector<std::string> outages;
+  std::optional<double> bounce_m, pitch_osc_deg, load_change_deg;
+};
+
+template <class T>
+void set_if(const std::optional<T>& v, T& target) {
+  if (v) target = *v;
+}
+
+nav::ScenarioConfig config_from(const Overrides& o) {
+  nav::ScenarioConfig c = nav::scenario_defaults(o.scenario);
+  c.seed = o.seed;
+  if (o.error_free) nav::make_error_free(c);
+  if (o.lat_deg) c.start.lat = *o.lat_deg * kDeg;
+  if (o.lon_deg) c.start.lon = *o.lon_deg * kDeg;
+  set_if(o.height_m, c.start.h);
+  set_if(o.yaw_deg, c.initial_yaw_deg);
+  set_if(o.static_s, c.static_s);
+  set_if(o.speed_scale, c.speed_scale);
+  set_if(o.imu_hz, c.imu_hz);
+  set_if(o.truth_hz, c.truth_hz);
+  if (o.phi_mz_deg) c.ldv.truth.phi_mz = *o.phi_mz_deg * kDeg;
+  if (o.dtheta1_deg) c.ldv.truth.dtheta1 = *o.dtheta1_deg * kDeg;
+  if (o.dtheta2_deg) c.ldv.truth.dtheta2 = *o.dtheta2_deg * kDeg;
+  set_if(o.ldv_scale, c.ldv.truth.scale);
+  set_if(o.ldv_noise, c.ldv.noise_mps);
+  set_if(o.ldv_dropout, c.ldv.dropout_fraction);
+  set_if(o.ldv_rate, c.ldv.rate_hz);
+  if (o.lever_arm) c.ldv.lever_arm_b = nav::Vec3((*o.lever_arm)[0], (*o.lever_arm)[1], (*o.lever_arm)[2]);
+  set_if(o.gyro_bias, c.imu.gyro_bias_deg_h);
+  set_if(o.accel_bias, c.imu.accel_bias_ug);
+  set_if(o.arw, c.imu.arw_deg_rth);
+  set_if(o.vrw, c.imu.vrw_ug_rthz);
+  set_if(o.gnss_sigma_h, c.gnss.sigma_horizontal_m);
+  set_if(o.gnss_sigma_u, c.gnss.sigma_up_m);
+  set_if(o.gnss_rate, c.gnss.rate_hz);
+  set_if(o.outlier_fraction, c.gnss.outlier_fraction);
+  set_if(o.outlier_m, c.gnss.outlier_m);
+  for (const std::string& s : o.outages) {
+    const std::size_t colon = s.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument(s);
+      c.gnss.outages.push_back({std::stod(s.substr(0, colon)), std::stod(s.substr(colon + 1))});
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--gnss-outage '" + s + "': expected START_S:DURATION_S, e.g. 1800:300");
+    }
+  }
+  set_if(o.bounce_m, c.roughness.bounce_amplitude_m);
+  if (o.pitch_osc_deg) c.roughness.pitch_amplitude_rad = *o.pitch_osc_deg * kDeg;
+  set_if(o.load_change_deg, c.load_change_deg);
+  return c;
+}
+
+}  // namespace
+
+nlohmann::json run_sim_drive(const nav::ScenarioConfig& config, const std::filesystem::path& out,
+                             const GlobalOptions& global) {
+  nav::DriveWriter writer(out);
+  rig::ProgressBar bar("sim-drive " + config.name, !global.quiet);
+  const nav::SimulationSummary summary = nav::simulate_drive(config, writer, [&](double f) { bar.update(f); });
+  writer.close();
+  bar.finish();
+  const nlohmann::json j = rig::simulated_drive_json(config, summary, global.command_line);
+  rig::write_json_file(out / "drive.json", j);
+  return j;
+}
+
+void add_sim_drive_command(CLI::App& app, const GlobalOptions& global) {
+  auto o = std::make_shared<Overrides>();
+  CLI::App* cmd = app.add_subcommand(
+      "sim-drive",
+      "Simulate a drive: true trajectory, IMU (inverse mechanization plus sensor errors), 2D LDV, DGPS.\n"
+      "Writes DIR/imu.csv, ldv.csv, gnss.csv, truth.csv and drive.json (docs/drive-format.md).");
+  cmd->add_option("--scenario", o->scenario, "Scenario")->check(CLI::IsMember(nav::scenario_names()))->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Random seed: the same seed gives the same drive")->capture_default_str();
+  cmd->add_option("--out", o->out, "Drive folder to write")->required();
+  cmd->add_flag("--error-free", o->error_free, "Zero every sensor error (the simulator's floor), before the overrides below");
+  auto* g = "Route";
+  cmd->add_option("--lat-deg", o->lat_deg, "Start latitude")->group(g);
+  cmd->add_option("--lon-deg", o->lon_deg, "Start longitude")->group(g);
+  cmd->add_option("--height-m", o->height_m, "Start height above the ellipsoid")->group(g);
+  cmd->add_option("--yaw-deg", o->yaw_deg, "Initial heading, counter-clockwise from North")->group(g);
+  cmd->add_option("--static-s", o->static_s, "Standing time at the start (alignment)")->group(g)->check(CLI::PositiveNumber);
+  cmd->add_option("--speed-scale", o->speed_scale, "Multiplies every driving speed")->group(g)->check(CLI::PositiveNumber);
+  cmd->add_option("--bounce-m", o->bounce_m, "Body bounce amplitude (road roughness)")->group(g);
+  cmd->add_option("--pitch-osc-deg", o->pitch_osc_deg, "Body pitch oscillation amplitude")->group(g);
+  cmd->add_option("--load-change-deg", o->load_change_deg, "Body pitch step when the load changes at the far end")->group(g);
+  g = "2D LDV truth (dtheta_i = theta_i - theta_d)";
+  cmd->add_option("--ldv-phi-mz-deg", o->phi_mz_deg, "Heading misalignment (default -0.28691)")->group(g);
+  cmd->add_option("--ldv-dtheta1-deg", o->dtheta1_deg, "Probe 1 inclination error (default -1.21587)")->group(g);
+  cmd->add_option("--ldv-dtheta2-deg", o->dtheta2_deg, "Probe 2 inclination error (default 0.01007)")->group(g);
+  cmd->add_option("--ldv-scale", o->ldv_scale, "Common scale error (0.001 = +0.1 %)")->group(g);
+  cmd->add_option("--ldv-noise-mps", o->ldv_noise, "White noise per probe and sample (default 0.003)")->group(g)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--ldv-dropout-fraction", o->ldv_dropout, "Share of invalid samples, in bursts")->group(g)->check(CLI::Range(0.0, 0.99));
+  cmd->add_option("--ldv-lever-arm-m", o->lever_arm, "LDV position relative to the IMU in b: X,Y,Z")->group(g)->expected(3)->delimiter(',');
+  cmd->add_option("--ldv-rate-hz", o->ldv_rate, "LDV output rate (divides the IMU rate)")->group(g)->check(CLI::PositiveNumber);
+  g = "IMU";
+  cmd->add_option("--imu-hz", o->imu_hz, "IMU rate (default 100)")->group(g)->check(CLI::PositiveNumber);
+  cmd->add_option("--gyro-bias-deg-h", o->gyro_bias, "Gyro bias per axis, sign drawn per axis (default 0.003)")->group(g)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--accel-bias-ug", o->accel_bias, "Accelerometer bias per axis (default 50)")->group(g)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--arw-deg-rth", o->arw, "Angle random walk (default 0.0005)")->group(g)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--vrw-ug-rthz", o->vrw, "Velocity random walk (default 10)")->group(g)->check(CLI::NonNegativeNumber);
+  g = "DGPS";
+  cmd->add_option("--gnss-rate-hz", o->gnss_rate, "Fix rate (default 10)")->group(g)->check(CLI::PositiveNumber);
+  cmd->add_option("--gnss-sigma-h-m", o->gnss_sigma_h, "Horizontal noise per axis (default 0.1)")->group(g)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--gnss-sigma-u-m", o->gnss_sigma_u, "Height noise (default 0.02)")->group(g)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--gnss-outage", o->outages, "An outage START_S:DURATION_S; repeatable")->group(g);
+  cmd->add_option("--gnss-outlier-fraction", o->outlier_fraction, "Share of fixes thrown off")->group(g)->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--gnss-outlier-m", o->outlier_m, "How far an outlier is thrown (default 20)")->group(g);
+  cmd->add_option("--truth-hz", o->truth_hz, "truth.csv rate (default 10)")->group(g)->check(CLI::PositiveNumber);
+  cmd->callback([o, &global] {
+    const nav::ScenarioConfig c = config_from(*o);
+    const nlohmann::json j = run_sim_drive(c, o->out, global);
+    fmt::print("wrote {}: {} scenario, seed {}, {:.0f} s, {:.1f} km\n", o->out.string(), c.name, c.seed,
+               j["truth"]["route"]["duration_s"].get<double>(), j["truth"]["route"]["distance_m"].get<double>() / 1000.0);
+  });
+}
+
+}  // namespace ldvrig::app

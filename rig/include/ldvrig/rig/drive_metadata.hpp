@@ -1,0 +1,30 @@
+#pragma once
+// drive.json: what a drive folder is (rates, LDV design) and, for simulated drives, the truth
+// that the simulator injected (docs/drive-format.md).
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ldvrig/nav/drive_simulator.hpp"
+
+namespace ldvrig::rig {
+
+nlohmann::json simulated_drive_json(const nav::ScenarioConfig& config, const nav::SimulationSummary& summary,
+                                    const std::string& command_line);
+
+struct DriveInfo {
+  double static_s = 780.0;
+  double theta_d = nav::kDesignInclinationRad;
+  std::optional<nav::LdvErrors> truth_ldv;  // simulated drives only
+};
+
+// Reads drive.json if the folder has one; a drive without it gets the defaults above.
+DriveInfo read_drive_info(const std::filesystem::path& drive_dir);
+
+// calib.json: phi_mz_deg, dtheta1_deg, dtheta2_deg (and optionally scale).
+nav::LdvErrors read_calibration(const std::filesystem::path& path);
+nlohmann::json calibration_json(const nav::LdvErrors& e);
+
+}  // namespace ldvrig::rig

@@ -1,0 +1,79 @@
+#include "ldvrig/rig/drive_metadata.hpp"
+
+#include <numbers>
+
+#include "ldvrig/rig/json_file.hpp"
+
+namespace ldvrig::rig {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+nlohmann::json vec_json(const nav::Vec3& v, double scale) { return {v.x() * scale, v.y() * scale, v.z() * scale}; }
+}  // namespace
+
+nlohmann::json calibration_json(const nav::LdvErrors& e) {
+  return {{"phi_mz_deg", e.phi_mz / kDeg}, {"dtheta1_deg", e.dtheta1 / kDeg}, {"dtheta2_deg", e.dtheta2 / kDeg},
+          {"scale", e.scale}};
+}
+
+nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::SimulationSummary& s,
+                                    const std::string& command_line) {
+  nlohmann::json outages = nlohmann::json::array();
+  for (const nav::GnssOutage& o : c.gnss.outages) outages.push_back({{"start_s", o.start_s}, {"duration_s", o.duration_s}});
+  constexpr double kUg = 1e-6 * 9.80665;
+  nlohmann::json truth_ldv = calibration_json(c.ldv.truth);
+  truth_ldv["lever_arm_m"] = vec_json(c.ldv.lever_arm_b, 1.0);
+  truth_ldv["noise_mps"] = c.ldv.noise_mps;
+  truth_ldv["dropout_fraction"] = c.ldv.dropout_fraction;
+  return {
+      {"format", "ldvrig-drive"},
+      {"format_version", 1},
+      {"generator", {{"software", software_json()}, {"command_line", command_line}, {"scenario", c.name}, {"seed", c.seed}}},
+      {"static_s", c.static_s},
+      {"rates_hz", {{"imu", c.imu_hz}, {"ldv", c.ldv.rate_hz}, {"gnss", c.gnss.rate_hz}, {"truth", c.truth_hz}}},
+      {"ldv", {{"theta_d_deg", c.ldv.theta_d / kDeg}, {"wavelength_m", nav::kWavelengthM},
+               {"convention", "dtheta_i = theta_i - theta_d; C_m_b = Rz(phi_mz) (see nav/include/ldvrig/nav/ldv_model.hpp)"}}},
+      {"truth",
+       {{"ldv", truth_ldv},
+        {"imu", {{"gyro_bias_deg_h", vec_json(s.imu_errors.gyro_bias, 3600.0 / kDeg)},
+                 {"accel_bias_ug", vec_json(s.imu_errors.accel_bias, 1.0 / kUg)},
+                 {"arw_deg_rth", c.imu.arw_deg_rth},
+                 {"vrw_ug_rthz", c.imu.vrw_ug_rthz}}},
+        {"gnss", {{"sigma_horizontal_m", c.gnss.sigma_horizontal_m}, {"sigma_up_m", c.gnss.sigma_up_m},
+                  {"outages", outages}, {"outlier_fraction", c.gnss.outlier_fraction}, {"outlier_m", c.gnss.outlier_m}}},
+        {"route", {{"duration_s", s.duration_s}, {"distance_m", s.distance_m}, {"speed_scale", c.speed_scale},
+                   {"initial_yaw_deg", c.initial_yaw_deg},
+                   {"start", {{"lat_deg", c.start.lat / kDeg}, {"lon_deg", c.start.lon / kDeg}, {"h_m", c.start.h}}}}}}},
+  };
+}
+
+DriveInfo read_drive_info(const std::filesystem::path& dir) {
+  DriveInfo info;
+  const std::filesystem::path file = dir / "drive.json";
+  if (!std::filesystem::exists(file)) return info;
+  const nlohmann::json j = read_json_file(file);
+  info.static_s = number_or(j, "static_s", info.static_s, file);
+  info.theta_d = number_or(j, "ldv.theta_d_deg", info.theta_d / kDeg, file) * kDeg;
+  if (j.contains("truth") && j["truth"].contains("ldv")) {
+    nav::LdvErrors e;
+    e.phi_mz = require_number(j, "truth.ldv.phi_mz_deg", file) * kDeg;
+    e.dtheta1 = require_number(j, "truth.ldv.dtheta1_deg", file) * kDeg;
+    e.dtheta2 = require_number(j, "truth.ldv.dtheta2_deg", file) * kDeg;
+    e.scale = number_or(j, "truth.ldv.scale", 0.0, file);
+    info.truth_ldv = e;
+  }
+  return info;
+}
+
+nav::LdvErrors read_calibration(const std::filesystem::path& path) {
+  const nlohmann::json j = read_json_file(path);
+  nav::LdvErrors e;
+  e.phi_mz = require_number(j, "phi_mz_deg", path) * kDeg;
+  e.dtheta1 = require_number(j, "dtheta1_deg", path) * kDeg;
+  e.dtheta2 = require_number(j, "dtheta2_deg", path) * kDeg;
+  e.scale = number_or(j, "scale", 0.0, path);
+  return e;
+}
+
+}  // namespace ldvrig::rig
