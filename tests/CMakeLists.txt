@@ -1,1 +1,29 @@
-# tests
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(nav_tests
+  nav/alignment_test.cpp
+  nav/csv_reader_test.cpp
+  nav/earth_test.cpp
+  nav/insmech_test.cpp
+  nav/ldv_model_test.cpp
+  nav/rotation_test.cpp
+  nav/scenario_test.cpp
+  nav/sensor_models_test.cpp
+  nav/simulator_floor_test.cpp
+)
+target_link_libraries(nav_tests PRIVATE ldvrig_nav GTest::gtest_main)
+gtest_discover_tests(nav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(cli_tests rig/cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE ldvrig_rig GTest::gtest_main)
+target_compile_definitions(cli_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>")
+add_dependencies(cli_tests ldvrig)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+if(LDVRIG_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+if(LDVRIG_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

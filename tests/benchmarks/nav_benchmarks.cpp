@@ -1,0 +1,89 @@
+// Speed of the navigation core (docs/benchmarks.md): mechanization and dead reckoning per IMU
+// epoch, and reading a drive's IMU file.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <numbers>
+
+#include "ldvrig/nav/dead_reckoning.hpp"
+#include "ldvrig/nav/drive_simulator.hpp"
+#include "ldvrig/nav/imu_synthesis.hpp"
+
+using namespace ldvrig::nav;
+
+namespace {
+
+// One minute of a turning, pitching drive at 100 Hz with sensor errors.
+const std::vector<ImuSample>& drive_minute() {
+  static const std::vector<ImuSample> samples = [] {
+    std::vector<ImuSample> out;
+    NavState s;
+    s.pos = {0.49, 1.97, 50.0};
+    ImuSynthesizer synth(s);
+    ImuErrorModel errors(ImuSpec{}, 1);
+    for (int k = 1; k <= 6000; ++k) {
+      NavState n;
+      n.t = k * 0.01;
+      n.q_b_n = Quat(dcm_from_euler({0.02 * std::sin(n.t), 0.0, 0.05 * n.t}));
+      n.v_n = 10.0 * Vec3(-std::sin(0.05 * n.t), std::cos(0.05 * n.t), 0.0);
+      n.pos = position_update(s.pos, s.v_n, n.v_n, 0.01);
+      out.push_back(errors.apply(synth.next(n), 0.01));
+      s = n;
+    }
+    return out;
+  }();
+  return samples;
+}
+
+void BM_Mechanization(benchmark::State& state) {
+  const std::vector<ImuSample>& imu = drive_minute();
+  for (auto _ : state) {
+    NavState start;
+    start.pos = {0.49, 1.97, 50.0};
+    Strapdown ins(start);
+    for (const ImuSample& s : imu) ins.update(s);
+    benchmark::DoNotOptimize(ins.state());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(imu.size()));
+}
+BENCHMARK(BM_Mechanization)->Unit(benchmark::kMicrosecond);
+
+void BM_DeadReckoning(benchmark::State& state) {
+  const std::vector<ImuSample>& imu = drive_minute();
+  const LdvModel model(LdvErrors{-0.005, -0.02, 0.0002, 0.0});
+  for (auto _ : state) {
+    NavState start;
+    start.pos = {0.49, 1.97, 50.0};
+    DeadReckoner dr(start, {}, model);
+    LdvSample ldv{0.0, 3.4, 3.3, true};
+    for (const ImuSample& s : imu) {
+      ldv.t = s.t;
+      dr.update(s, &ldv);
+    }
+    benchmark::DoNotOptimize(dr.state());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(imu.size()));
+}
+BENCHMARK(BM_DeadReckoning)->Unit(benchmark::kMicrosecond);
+
+// Reading imu.csv of a simulated short drive (the same writer and format as the paper drive).
+void BM_ReadImuCsv(benchmark::State& state) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ldvrig-bench-drive";
+  if (!std::filesystem::exists(dir / "imu.csv")) {
+    DriveWriter w(dir);
+    simulate_drive(scenario_defaults("short"), w);
+    w.close();
+  }
+  const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(dir / "imu.csv"));
+  for (auto _ : state) {
+    DriveReader<ImuSample> r(dir);
+    ImuSample s;
+    std::size_t n = 0;
+    while (r.next(s)) ++n;
+    benchmark::DoNotOptimize(n);
+  }
+  state.SetBytesProcessed(state.iterations() * bytes);
+}
+BENCHMARK(BM_ReadImuCsv)->Unit(benchmark::kMillisecond);
+
+}  // namespace

@@ -1,0 +1,148 @@
+// End-to-end runs of the ldvrig program: what a user types, what it prints, what it writes.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "../nav/test_util.hpp"
+
+using ::testing::HasSubstr;
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Result run_ldvrig(const std::string& args, const std::filesystem::path& scratch) {
+  const auto out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+  const std::string cmd = std::string(LDVRIG_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+nlohmann::json json_at(const std::filesystem::path& p) { return nlohmann::json::parse(slurp(p)); }
+
+// One short error-free drive shared by the tests of this suite.
+class Cli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new ldvrig::test::TempDir();
+    const Result r = run_ldvrig("-q sim-drive --scenario short --seed 3 --out " + drive().string(), dir_->path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::filesystem::path drive() { return dir_->path() / "drive"; }
+  ldvrig::test::TempDir scratch_;
+  static ldvrig::test::TempDir* dir_;
+};
+ldvrig::test::TempDir* Cli::dir_ = nullptr;
+
+}  // namespace
+
+TEST_F(Cli, HelpListsEverySubcommandAndWhatItWrites) {
+  const Result r = run_ldvrig("--help", scratch_.path());
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* cmd : {"sim-drive", "ins", "dr", "paper"}) EXPECT_THAT(r.out, HasSubstr(cmd));
+  const Result dr = run_ldvrig("dr --help", scratch_.path());
+  EXPECT_EQ(dr.exit_code, 0);
+  EXPECT_THAT(dr.out, HasSubstr("max_altitude_error_m"));
+  EXPECT_THAT(dr.out, HasSubstr("--calib"));
+}
+
+TEST_F(Cli, SimDriveWritesTheDriveFormatWithInjectedTruth) {
+  const Result r = run_ldvrig("-q sim-drive --scenario short --seed 9 --ldv-phi-mz-deg 0.8 --ldv-dtheta1-deg 0.5 "
+                          "--ldv-dtheta2-deg -0.9 --out " + (scratch_.path() / "d").string(), scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"imu.csv", "ldv.csv", "gnss.csv", "truth.csv", "drive.json"})
+    EXPECT_TRUE(std::filesystem::exists(scratch_.path() / "d" / f)) << f;
+  const nlohmann::json j = json_at(scratch_.path() / "d" / "drive.json");
+  EXPECT_DOUBLE_EQ(j["truth"]["ldv"]["phi_mz_deg"].get<double>(), 0.8);
+  EXPECT_DOUBLE_EQ(j["truth"]["ldv"]["dtheta1_deg"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["truth"]["ldv"]["dtheta2_deg"].get<double>(), -0.9);
+  EXPECT_EQ(j["generator"]["seed"].get<int>(), 9);
+  EXPECT_THAT(slurp(scratch_.path() / "d" / "imu.csv"), ::testing::StartsWith("t,dtheta_x,dtheta_y,dtheta_z,dv_x,dv_y,dv_z\n"));
+}
+
+TEST_F(Cli, SameSeedSameDrive) {
+  for (const char* name : {"a", "b"})
+    ASSERT_EQ(run_ldvrig(std::string("-q sim-drive --scenario short --seed 5 --out ") + (scratch_.path() / name).string(),
+                     scratch_.path()).exit_code, 0);
+  EXPECT_EQ(slurp(scratch_.path() / "a" / "imu.csv"), slurp(scratch_.path() / "b" / "imu.csv"));
+  EXPECT_EQ(slurp(scratch_.path() / "a" / "ldv.csv"), slurp(scratch_.path() / "b" / "ldv.csv"));
+}
+
+TEST_F(Cli, InsAndDrWriteTheirKeysAndSeries) {
+  const auto ins = scratch_.path() / "ins.json";
+  Result r = run_ldvrig("-q ins " + drive().string() + " --out " + ins.string(), scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json j = json_at(ins);
+  for (const char* k : {"max_horizontal_error_m", "max_horizontal_error_truth_m"}) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(std::filesystem::exists(scratch_.path() / "ins_errors.csv"));
+
+  const auto dr = scratch_.path() / "dr.json";
+  r = run_ldvrig("-q dr " + drive().string() + " --out " + dr.string(), scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = json_at(dr);
+  for (const char* k : {"max_horizontal_error_m", "max_altitude_error_m", "distance_m", "max_horizontal_error_truth_m",
+                        "max_altitude_error_truth_m", "distance_truth_m"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_THAT(slurp(scratch_.path() / "dr_errors.csv"), ::testing::StartsWith("t,east_dgps_m,"));
+}
+
+TEST_F(Cli, DrWithTheTrueParametersBeatsTheDesignValues) {
+  // The seed-3 short drive carries the paper's LDV errors: design values drift, truth does not.
+  const auto calib = scratch_.path() / "calib.json";
+  std::ofstream(calib) << R"({"phi_mz_deg": -0.28691, "dtheta1_deg": -1.21587, "dtheta2_deg": 0.01007})";
+  ASSERT_EQ(run_ldvrig("-q dr " + drive().string() + " --out " + (scratch_.path() / "design.json").string(), scratch_.path()).exit_code, 0);
+  ASSERT_EQ(run_ldvrig("-q dr " + drive().string() + " --calib " + calib.string() + " --out " + (scratch_.path() / "true.json").string(),
+                   scratch_.path()).exit_code, 0);
+  const nlohmann::json design = json_at(scratch_.path() / "design.json"), truth = json_at(scratch_.path() / "true.json");
+  // About 1 % of the 5.1 km driven goes into height with the design values (the paper's Fig. 7b).
+  EXPECT_GT(design["max_altitude_error_truth_m"].get<double>(), 30.0);
+  EXPECT_LT(truth["max_altitude_error_truth_m"].get<double>(), 0.5);
+  EXPECT_LT(truth["max_horizontal_error_truth_m"].get<double>(), 2.0);
+}
+
+TEST_F(Cli, BadInputEndsWithExitCode2AndSaysWhatToFix) {
+  // A truncated drive: the IMU file cut mid-line.
+  const auto bad = scratch_.path() / "bad";
+  std::filesystem::copy(drive(), bad);
+  const std::string imu = slurp(bad / "imu.csv");
+  std::ofstream(bad / "imu.csv", std::ios::trunc) << imu.substr(0, imu.size() / 2);
+  Result r = run_ldvrig("-q dr " + bad.string() + " --out " + (scratch_.path() / "x.json").string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("imu.csv:"));
+  EXPECT_THAT(r.err, HasSubstr("expected 7 fields"));
+
+  const auto calib = scratch_.path() / "calib.json";
+  std::ofstream(calib) << R"({"phi_mz_deg": 0.1, "dtheta1_deg": "x"})";
+  r = run_ldvrig("-q dr " + drive().string() + " --calib " + calib.string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("calib.json: key 'dtheta1_deg' must be a finite number"));
+
+  r = run_ldvrig("sim-drive --scenario nowhere --out x", scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("nowhere"));
+
+  r = run_ldvrig("-q sim-drive --scenario short --gnss-outage 12 --out " + (scratch_.path() / "y").string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("expected START_S:DURATION_S"));
+
+  r = run_ldvrig("ins /no/such/drive", scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("/no/such/drive"));
+}
