@@ -7,7 +7,7 @@
 namespace ldvrig::nav {
 
 namespace {
-constexpr std::size_t kBufferBytes = 1 << 20;
+constexpr std::size_t kBufferBytes = 1 << 16;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -22,7 +22,10 @@ std::string shown(std::string_view field) {
 }  // namespace
 
 CsvReader::CsvReader(const std::filesystem::path& path, std::span<const std::string_view> columns)
-    : path_(path), file_(std::fopen(path.c_str(), "rb"), &std::fclose), buffer_(kBufferBytes) {
+    : CsvReader(std::fopen(path.c_str(), "rb"), path, columns) {}
+
+CsvReader::CsvReader(std::FILE* stream, const std::filesystem::path& name, std::span<const std::string_view> columns)
+    : path_(name), file_(stream, &std::fclose), buffer_(kBufferBytes) {
   if (!file_) throw DriveFormatError(path_.string() + ": cannot open: " + std::strerror(errno));
   if (!read_line()) fail("empty file: expected a header line with " + std::to_string(columns.size()) + " columns");
   const std::vector<std::string_view> header = split(line_);

@@ -43,8 +43,10 @@ void run_paper(const PaperArgs& a, const GlobalOptions& global) {
   fmt::print("\nPaper scenario, seed {}: {:.1f} km in {:.2f} h (paper: 55.6 km, 2.1 h)\n", a.seed,
              route["distance_m"].get<double>() / 1000.0, route["duration_s"].get<double>() / 3600.0);
   fmt::print("{:<44} {:>12} {:>12} {:>10}\n", "figure (max over the drive)", "vs DGPS [m]", "vs truth [m]", "paper [m]");
-  const auto row = [](const std::string& name, double dgps, double truth, const std::string& paper) {
-    fmt::print("{:<44} {:>12.2f} {:>12.2f} {:>10}\n", name, dgps, truth, paper);
+  // Metres with two decimals; the floor's micrometres in scientific notation.
+  const auto metres = [](double m) { return m < 0.01 ? fmt::format("{:.1e}", m) : fmt::format("{:.2f}", m); };
+  const auto row = [&](const std::string& name, double dgps, double truth, const std::string& paper) {
+    fmt::print("{:<44} {:>12} {:>12} {:>10}\n", name, metres(dgps), metres(truth), paper);
   };
   if (floor_ins) {
     row("floor: pure INS, error-free sensors, horiz.", num(*floor_ins, "max_horizontal_error_m"), num(*floor_ins, "max_horizontal_error_truth_m"), "-");

@@ -1,5 +1,5 @@
 // Speed of the navigation core (docs/benchmarks.md): mechanization and dead reckoning per IMU
-// epoch, and reading a drive's IMU file.
+// epoch, and reading a whole paper-scenario drive.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -66,24 +66,33 @@ void BM_DeadReckoning(benchmark::State& state) {
 }
 BENCHMARK(BM_DeadReckoning)->Unit(benchmark::kMicrosecond);
 
-// Reading imu.csv of a simulated short drive (the same writer and format as the paper drive).
-void BM_ReadImuCsv(benchmark::State& state) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ldvrig-bench-drive";
-  if (!std::filesystem::exists(dir / "imu.csv")) {
+// Reading a whole paper-scenario drive (simulated once into the temp folder and kept there).
+template <class Record>
+std::size_t read_records(const std::filesystem::path& dir) {
+  DriveReader<Record> r(dir);
+  Record x;
+  std::size_t n = 0;
+  while (r.next(x)) ++n;
+  return n;
+}
+
+void BM_ReadPaperDrive(benchmark::State& state) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ldvrig-bench-paper-drive";
+  if (!std::filesystem::exists(dir / "truth.csv")) {
     DriveWriter w(dir);
-    simulate_drive(scenario_defaults("short"), w);
+    simulate_drive(scenario_defaults("paper"), w);
     w.close();
   }
-  const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(dir / "imu.csv"));
+  std::int64_t bytes = 0;
+  for (const char* f : {"imu.csv", "ldv.csv", "gnss.csv", "truth.csv"})
+    bytes += static_cast<std::int64_t>(std::filesystem::file_size(dir / f));
   for (auto _ : state) {
-    DriveReader<ImuSample> r(dir);
-    ImuSample s;
-    std::size_t n = 0;
-    while (r.next(s)) ++n;
+    std::size_t n = read_records<ImuSample>(dir) + read_records<LdvSample>(dir) + read_records<GnssFix>(dir) +
+                    read_records<TruthSample>(dir);
     benchmark::DoNotOptimize(n);
   }
   state.SetBytesProcessed(state.iterations() * bytes);
 }
-BENCHMARK(BM_ReadImuCsv)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadPaperDrive)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace

@@ -22,6 +22,8 @@ class DriveFormatError : public std::runtime_error {
 class CsvReader {
  public:
   CsvReader(const std::filesystem::path& path, std::span<const std::string_view> columns);
+  // From an open stream (taken over and closed), named `name` in errors.
+  CsvReader(std::FILE* stream, const std::filesystem::path& name, std::span<const std::string_view> columns);
 
   // Reads the next data line into values (one per requested column); false at the end.
   bool next(std::span<double> values);

@@ -21,6 +21,9 @@ class DriveReader {
 
   explicit DriveReader(const std::filesystem::path& drive_dir)
       : csv_(drive_dir / Format::kFile, std::span<const std::string_view>(Format::kColumns)) {}
+  // From an open stream (taken over), named `name` in errors.
+  DriveReader(std::FILE* stream, const std::filesystem::path& name)
+      : csv_(stream, name, std::span<const std::string_view>(Format::kColumns)) {}
 
   bool next(Record& out) {
     if (!csv_.next(values_)) return false;
