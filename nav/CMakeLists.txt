@@ -9,7 +9,9 @@ add_library(ldvrig_nav
   src/earth.cpp
   src/error_tracker.cpp
   src/imu_synthesis.cpp
+  src/ins_error_model.cpp
   src/insmech.cpp
+  src/ldv_calibration.cpp
   src/ldv_model.cpp
   src/navigation_run.cpp
   src/pure_ins.cpp

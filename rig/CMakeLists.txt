@@ -9,6 +9,7 @@ target_include_directories(ldvrig_rig PUBLIC include ${CMAKE_BINARY_DIR}/generat
 target_link_libraries(ldvrig_rig PUBLIC ldvrig_nav nlohmann_json::nlohmann_json fmt::fmt)
 
 add_executable(ldvrig
+  app/calibrate_command.cpp
   app/main.cpp
   app/nav_commands.cpp
   app/paper_command.cpp

@@ -113,6 +113,7 @@ AlignmentResult align_static(const std::vector<ImuSample>& samples, const Geodet
   out.gyro_bias = gyro_bias;
   out.accel_bias = accel_bias;
   out.attitude_sigma = P.diagonal().head<3>().cwiseSqrt();
+  out.covariance = P;
   return out;
 }
 

@@ -20,6 +20,7 @@ struct GlobalOptions {
 void add_sim_drive_command(CLI::App& app, const GlobalOptions& global);
 void add_ins_command(CLI::App& app, const GlobalOptions& global);
 void add_dr_command(CLI::App& app, const GlobalOptions& global);
+void add_calibrate_command(CLI::App& app, const GlobalOptions& global);
 void add_paper_command(CLI::App& app, const GlobalOptions& global);
 
 // Writes a simulated drive folder (CSV files and drive.json); returns drive.json's content.

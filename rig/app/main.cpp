@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   ldvrig::app::add_sim_drive_command(app, global);
   ldvrig::app::add_ins_command(app, global);
   ldvrig::app::add_dr_command(app, global);
+  ldvrig::app::add_calibrate_command(app, global);
   ldvrig::app::add_paper_command(app, global);
 
   try {

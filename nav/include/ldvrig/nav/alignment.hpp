@@ -26,6 +26,9 @@ struct AlignmentResult {
   Vec3 gyro_bias = Vec3::Zero();   // rad/s, as estimated (east component barely observable)
   Vec3 accel_bias = Vec3::Zero();  // m/s^2
   Vec3 attitude_sigma = Vec3::Zero();  // rad, 1-sigma of (east, north, up) at the end
+  // Covariance of the residual errors at the end: attitude (3), velocity (3), gyro bias (3),
+  // accelerometer bias (3), relative to the compensation above; a later filter starts from it.
+  Eigen::Matrix<double, 12, 12> covariance = Eigen::Matrix<double, 12, 12>::Zero();
 };
 
 // samples: the IMU output of the static period, in order; position: where it stood.

@@ -1,0 +1,83 @@
+#pragma once
+// The paper's DGPS-aided Kalman calibration of the 2D LDV (sections 3 and 4), closed loop.
+//
+// States: the 12 INS errors of ins_error_model.hpp, then phi_mz, dtheta_1, dtheta_2, then the
+// optional LDV states (common scale factor; lever arm in b; output delay). Each LDV state is
+// the truth minus the value the filter currently assumes; after every update it is added to
+// the assumed value and reset (closed loop), like the INS errors.
+//
+// Measurement, once per update interval (1 s, as in the paper), from the DGPS fixes at both
+// ends of the interval: the INS velocity minus the DGPS velocity (east, north; both as the
+// displacement over the interval divided by its length), the INS position minus the DGPS
+// position (east, north), and the LDV velocity in n minus the DGPS velocity (3 rows; the LDV
+// velocity is averaged over the same interval, so road jolts cancel). The DGPS velocity's noise
+// is common to the two velocity blocks and the position fix's to all: R carries these
+// correlations, so that the filter in effect compares the LDV with the INS.
+//
+// Vertical channel: the state vector has no vertical states. The INS height and vertical
+// velocity follow the DGPS (height interpolated, vertical velocity from its slope over a
+// second), as a real system would slave them to its height reference; the LDV's vertical row
+// compares its height change over the interval with the DGPS's.
+//
+// A fix whose normalized innovation squared fails the chi-square gate is rejected and counted;
+// the next interval then starts from the last accepted fix (up to max_interval_s). During an
+// outage the INS runs free and the covariance grows; the first fix after it restarts the
+// intervals with a position-only update.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ldvrig/nav/ldv_model.hpp"
+#include "ldvrig/nav/navigation_run.hpp"
+
+namespace ldvrig::nav {
+
+struct CalibrationOptions {
+  bool estimate_scale = false;
+  bool estimate_lever_arm = false;
+  bool estimate_delay = false;
+  double update_interval_s = 1.0;
+  double max_interval_s = 2.5;        // longest interval over which a DGPS velocity is formed
+  double covariance_interval_s = 0.1; // covariance propagation step
+  double gate_sigma = 3.72;           // gate on NIS at the chi-square quantile of this normal sigma (p = 0.9999)
+  double ldv_noise_mps = 0.003;       // per probe and sample
+  double ldv_model_sigma_mps = 0.002; // what the linear model of the LDV rows misses over an interval
+  ImuSpec imu;                        // process noise and bias priors
+  double prior_phi_mz_deg = 1.0, prior_dtheta_deg = 2.0, prior_scale = 0.01, prior_lever_arm_m = 0.5,
+         prior_delay_s = 0.05;
+  double theta_d = kDesignInclinationRad;
+};
+
+// The calibration's state at one update: the series of the paper's Fig. 8.
+struct CalibrationEpoch {
+  double t = 0.0;
+  LdvErrors ldv;
+  Vec3 sigma_ldv = Vec3::Zero();  // rad: phi_mz, dtheta1, dtheta2
+  double nis = 0.0;
+  int rows = 0;
+  bool accepted = true;
+};
+
+struct CalibrationResult {
+  LdvErrors ldv;                   // phi_mz, dtheta1, dtheta2 (rad), scale
+  Vec3 sigma_ldv = Vec3::Zero();   // rad
+  double sigma_scale = 0.0;
+  Vec3 lever_arm_b = Vec3::Zero(), sigma_lever_arm = Vec3::Zero();
+  double delay_s = 0.0, sigma_delay_s = 0.0;
+  Vec3 gyro_bias = Vec3::Zero();   // rad/s, b
+  Vec3 accel_bias = Vec3::Zero();  // m/s^2, b (z from the alignment only)
+  Vec3 sigma_gyro_bias = Vec3::Zero();
+  Eigen::Vector2d sigma_accel_bias = Eigen::Vector2d::Zero();
+  std::size_t updates = 0, rejected_fixes = 0, ldv_rows_skipped = 0, outage_restarts = 0;
+  std::vector<CalibrationEpoch> series;
+};
+
+// A navigator that runs the calibration filter alongside the IMU stream; result is filled as
+// it runs and holds the final calibration when run_navigation returns.
+NavigatorFactory ldv_calibration_navigator(const std::filesystem::path& drive_dir, const CalibrationOptions& options,
+                                           std::shared_ptr<CalibrationResult> result);
+
+// Chi-square quantile for k degrees of freedom at the normal quantile z (Wilson-Hilferty).
+double chi_square_quantile(int k, double z);
+
+}  // namespace ldvrig::nav

@@ -1,0 +1,152 @@
+// ldvrig calibrate: the DGPS-aided Kalman calibration of the 2D LDV over a drive.
+#include <fmt/format.h>
+#include <fmt/os.h>
+
+#include <numbers>
+
+#include "commands.hpp"
+#include "ldvrig/nav/ldv_calibration.hpp"
+#include "ldvrig/rig/drive_metadata.hpp"
+#include "ldvrig/rig/json_file.hpp"
+#include "ldvrig/rig/nav_outputs.hpp"
+#include "ldvrig/rig/progress_bar.hpp"
+
+namespace ldvrig::app {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kUg = 1e-6 * 9.80665;
+
+struct CalibrateArgs {
+  std::filesystem::path drive, out = "calib.json";
+  std::optional<double> static_s;
+  nav::CalibrationOptions filter;
+  double warn_sigma_deg = 0.01;
+};
+
+std::filesystem::path convergence_path_for(const std::filesystem::path& json) {
+  std::filesystem::path p = json;
+  p.replace_filename(json.stem().string() + "_convergence.csv");
+  return p;
+}
+
+void write_convergence(const std::filesystem::path& csv, const std::vector<nav::CalibrationEpoch>& series) {
+  auto out = fmt::output_file(csv.string());
+  out.print("t,phi_mz_deg,dtheta1_deg,dtheta2_deg,sigma_phi_mz_deg,sigma_dtheta1_deg,sigma_dtheta2_deg,scale,nis,rows,accepted\n");
+  for (const nav::CalibrationEpoch& e : series)
+    out.print("{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.3e},{:.3f},{},{}\n", e.t, e.ldv.phi_mz / kDeg,
+              e.ldv.dtheta1 / kDeg, e.ldv.dtheta2 / kDeg, e.sigma_ldv.x() / kDeg, e.sigma_ldv.y() / kDeg,
+              e.sigma_ldv.z() / kDeg, e.ldv.scale, e.nis, e.rows, e.accepted ? 1 : 0);
+}
+
+// A parameter whose sigma has not come down is not a calibration: say so, and say why.
+nlohmann::json observability_warnings(const nav::CalibrationResult& r, const CalibrateArgs& a) {
+  nlohmann::json w = nlohmann::json::array();
+  const double limit = a.warn_sigma_deg * kDeg;
+  const auto check = [&](const char* name, double sigma, const char* needs) {
+    if (sigma > limit)
+      w.push_back(fmt::format("{} not calibrated: its sigma {:.4f} deg is above {:.4f} deg; {}", name, sigma / kDeg,
+                              a.warn_sigma_deg, needs));
+  };
+  check("phi_mz", r.sigma_ldv.x(),
+        "the heading misalignment separates from the INS heading error only when the vehicle turns and changes speed: "
+        "drive a route with turns, stops and starts");
+  const char* incl = a.filter.estimate_scale
+                         ? "with the scale factor estimated, dtheta_1 + dtheta_2 and the scale both stretch the forward speed "
+                           "and part only through the vertical velocity: drive grades up and down, or fix the scale"
+                         : "the inclinations show in the forward and vertical speed: drive longer at speed, over grades";
+  check("dtheta1", r.sigma_ldv.y(), incl);
+  check("dtheta2", r.sigma_ldv.z(), incl);
+  return w;
+}
+
+nlohmann::json vec_json(const nav::Vec3& v, double scale) { return {v.x() * scale, v.y() * scale, v.z() * scale}; }
+
+void run_calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
+  const rig::DriveInfo info = rig::read_drive_info(a.drive);
+  nav::NavRunOptions run;
+  run.static_s = a.static_s.value_or(info.static_s);
+  nav::CalibrationOptions fo = a.filter;
+  fo.theta_d = info.theta_d;
+  auto result = std::make_shared<nav::CalibrationResult>();
+  rig::ProgressBar bar("calibrate", !global.quiet);
+  const nav::NavRunResult nr = nav::run_navigation(a.drive, run, nav::ldv_calibration_navigator(a.drive, fo, result),
+                                                   [&](double f) { bar.update(f); });
+  bar.finish();
+  const nav::CalibrationResult& r = *result;
+
+  nlohmann::json j = rig::calibration_json(r.ldv);
+  j["sigma_phi_mz_deg"] = r.sigma_ldv.x() / kDeg;
+  j["sigma_dtheta1_deg"] = r.sigma_ldv.y() / kDeg;
+  j["sigma_dtheta2_deg"] = r.sigma_ldv.z() / kDeg;
+  if (fo.estimate_scale) j["sigma_scale"] = r.sigma_scale;
+  if (fo.estimate_lever_arm) {
+    j["lever_arm_m"] = vec_json(r.lever_arm_b, 1.0);
+    j["sigma_lever_arm_m"] = vec_json(r.sigma_lever_arm, 1.0);
+  }
+  if (fo.estimate_delay) {
+    j["delay_s"] = r.delay_s;
+    j["sigma_delay_s"] = r.sigma_delay_s;
+  }
+  j["gyro_bias_deg_h"] = vec_json(r.gyro_bias, 3600.0 / kDeg);
+  j["sigma_gyro_bias_deg_h"] = vec_json(r.sigma_gyro_bias, 3600.0 / kDeg);
+  j["accel_bias_ug"] = vec_json(r.accel_bias, 1.0 / kUg);
+  j["sigma_accel_bias_ug"] = {r.sigma_accel_bias.x() / kUg, r.sigma_accel_bias.y() / kUg};
+  j["updates"] = r.updates;
+  j["rejected_fixes"] = r.rejected_fixes;
+  j["ldv_rows_skipped"] = r.ldv_rows_skipped;
+  j["outage_restarts"] = r.outage_restarts;
+  j["options"] = {{"estimate_scale", fo.estimate_scale},
+                  {"estimate_lever_arm", fo.estimate_lever_arm},
+                  {"estimate_delay", fo.estimate_delay},
+                  {"update_interval_s", fo.update_interval_s},
+                  {"gate_sigma", fo.gate_sigma},
+                  {"static_s", run.static_s},
+                  {"theta_d_deg", fo.theta_d / kDeg}};
+  const nlohmann::json warnings = observability_warnings(r, a);
+  j["warnings"] = warnings;
+  j["calibrated"] = warnings.empty();
+  j["software"] = rig::software_json();
+  j["drive"] = std::filesystem::absolute(a.drive).string();
+  nlohmann::json ins = rig::nav_run_json(nr, a.drive);
+  ins.erase("software");
+  ins.erase("drive");
+  j["navigation"] = ins;
+  const std::filesystem::path csv = convergence_path_for(a.out);
+  j["convergence_csv"] = csv.filename().string();
+  if (a.out.has_parent_path()) std::filesystem::create_directories(a.out.parent_path());
+  write_convergence(csv, r.series);
+  rig::write_json_file(a.out, j);
+
+  fmt::print("calibrate: phi_mz {:.5f} +- {:.5f} deg, dtheta1 {:.5f} +- {:.5f} deg, dtheta2 {:.5f} +- {:.5f} deg",
+             r.ldv.phi_mz / kDeg, r.sigma_ldv.x() / kDeg, r.ldv.dtheta1 / kDeg, r.sigma_ldv.y() / kDeg,
+             r.ldv.dtheta2 / kDeg, r.sigma_ldv.z() / kDeg);
+  if (fo.estimate_scale) fmt::print(", scale {:.2e} +- {:.2e}", r.ldv.scale, r.sigma_scale);
+  fmt::print("\n  {} updates, {} DGPS fixes rejected; wrote {} and {}\n", r.updates, r.rejected_fixes, a.out.string(),
+             csv.filename().string());
+  for (const auto& w : warnings) fmt::print(stderr, "WARNING: {}\n", w.get<std::string>());
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app, const GlobalOptions& global) {
+  auto a = std::make_shared<CalibrateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate",
+      "DGPS-aided Kalman calibration of the 2D LDV (paper sections 3 and 4): estimates phi_mz, dtheta1, dtheta2\n"
+      "(and optionally a scale factor, the lever arm, the output delay) over a drive. Writes OUT (calib.json:\n"
+      "phi_mz_deg, dtheta1_deg, dtheta2_deg, sigma_*_deg, biases, options, rejected_fixes, warnings) and the\n"
+      "convergence series (paper Fig. 8) as <stem>_convergence.csv beside it; `ldvrig dr DIR --calib OUT` then\n"
+      "gives the paper's Fig. 10.");
+  cmd->add_option("drive", a->drive, "Drive folder")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--out", a->out, "calib.json to write")->capture_default_str();
+  cmd->add_option("--static-s", a->static_s, "Alignment period (default: drive.json's static_s, else 780)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--scale,!--no-scale", a->filter.estimate_scale, "Estimate a common LDV scale factor")->capture_default_str();
+  cmd->add_flag("--lever-arm,!--no-lever-arm", a->filter.estimate_lever_arm, "Estimate the IMU-to-LDV lever arm")->capture_default_str();
+  cmd->add_flag("--delay,!--no-delay", a->filter.estimate_delay, "Estimate the LDV output delay")->capture_default_str();
+  cmd->add_option("--gate-sigma", a->filter.gate_sigma, "Innovation gate, as a normal sigma turned into a chi-square quantile")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--warn-sigma-deg", a->warn_sigma_deg, "Warn that a parameter is not calibrated above this sigma")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->callback([a, &global] { run_calibrate(*a, global); });
+}
+
+}  // namespace ldvrig::app
