@@ -12,6 +12,7 @@ add_library(ldvrig_nav
   src/ins_error_model.cpp
   src/insmech.cpp
   src/ldv_calibration.cpp
+  src/ldv_installation.cpp
   src/ldv_model.cpp
   src/navigation_run.cpp
   src/pure_ins.cpp

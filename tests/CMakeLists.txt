@@ -5,7 +5,10 @@ add_executable(nav_tests
   nav/alignment_test.cpp
   nav/csv_reader_test.cpp
   nav/earth_test.cpp
+  nav/ins_error_model_test.cpp
   nav/insmech_test.cpp
+  nav/ldv_calibration_test.cpp
+  nav/ldv_installation_test.cpp
   nav/ldv_model_test.cpp
   nav/rotation_test.cpp
   nav/scenario_test.cpp

@@ -4,7 +4,7 @@
 
 namespace ldvrig::nav {
 
-DeadReckoner::DeadReckoner(const NavState& start, const ImuSample& prev_sample, const LdvModel& ldv)
+DeadReckoner::DeadReckoner(const NavState& start, const ImuSample& prev_sample, const LdvInstallation& ldv)
     : ldv_(ldv), cur_(start), prev_(start), prev_sample_(prev_sample) {}
 
 void DeadReckoner::update(const ImuSample& s, const LdvSample* ldv) {
@@ -12,7 +12,11 @@ void DeadReckoner::update(const ImuSample& s, const LdvSample* ldv) {
   NavState next;
   next.t = s.t;
   next.q_b_n = attitude_update(cur_.q_b_n, coned_rotation(prev_sample_, s), extrapolated_mid_rates(cur_, prev_), dt);
-  if (ldv != nullptr && ldv->valid) v_b_ = ldv_.velocity_b({ldv->v1, ldv->v2});
+  if (ldv != nullptr && ldv->valid) {
+    const Mat3 C = next.q_b_n.toRotationMatrix();
+    const Vec3 accel_n = C * s.dv / dt + Vec3(0.0, 0.0, -normal_gravity(cur_.pos.lat, cur_.pos.h));
+    v_b_ = C.transpose() * ldv_velocity_n(ldv_, {ldv->v1, ldv->v2}, C, s.dtheta / dt, accel_n);
+  }
   next.v_n = next.q_b_n * v_b_;
   next.pos = position_update(cur_.pos, cur_.v_n, next.v_n, dt);
   prev_ = cur_;
@@ -24,7 +28,7 @@ namespace {
 
 class LdvDeadReckoning final : public Navigator {
  public:
-  LdvDeadReckoning(const std::filesystem::path& dir, const AlignmentResult& a, const LdvModel& ldv, DrCounters* counters)
+  LdvDeadReckoning(const std::filesystem::path& dir, const AlignmentResult& a, const LdvInstallation& ldv, DrCounters* counters)
       : dr_(a.state, a.last_sample, ldv), reader_(dir), counters_(counters) {
     has_next_ = reader_.next(next_);
   }
@@ -58,7 +62,7 @@ class LdvDeadReckoning final : public Navigator {
 
 }  // namespace
 
-NavigatorFactory dead_reckoning_navigator(const std::filesystem::path& dir, const LdvModel& ldv, DrCounters* counters) {
+NavigatorFactory dead_reckoning_navigator(const std::filesystem::path& dir, const LdvInstallation& ldv, DrCounters* counters) {
   return [dir, ldv, counters](const AlignmentResult& a, const DriveReferences&) {
     return std::make_unique<LdvDeadReckoning>(dir, a, ldv, counters);
   };

@@ -73,9 +73,11 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
     state = next;
 
     if (k % every_ldv == 0) {
-      Vec3 v_ldv_n = pose.v_n;
-      if (has_lever_arm) v_ldv_n += pose.C_b_n * motion.body_rate(t).cross(c.ldv.lever_arm_b);
-      sink.ldv(ldv.sample(t, pose.C_m_n.transpose() * v_ldv_n));
+      const double t_seen = t - c.ldv.delay_s;
+      const VehiclePose seen = c.ldv.delay_s == 0.0 ? pose : motion.at(t_seen);
+      Vec3 v_ldv_n = seen.v_n;
+      if (has_lever_arm) v_ldv_n += seen.C_b_n * motion.body_rate(t_seen).cross(c.ldv.lever_arm_b);
+      sink.ldv(ldv.sample(t, seen.C_m_n.transpose() * v_ldv_n));
       ++summary.ldv_samples;
     }
     if (k % every_gnss == 0 && !gnss.in_outage(t)) {

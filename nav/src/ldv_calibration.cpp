@@ -5,6 +5,7 @@
 
 #include "ldvrig/nav/drive_io.hpp"
 #include "ldvrig/nav/ins_error_model.hpp"
+#include "ldvrig/nav/ldv_installation.hpp"
 #include "ldvrig/nav/pure_ins.hpp"
 
 namespace ldvrig::nav {
@@ -80,6 +81,7 @@ class LdvCalibrationFilter final : public Navigator {
         fixes_(refs.gnss), ldv_reader_(dir), result_(std::move(result)), prev_sample_(a.last_sample),
         gyro_bias_(a.gyro_bias), accel_bias_(a.accel_bias) {
     has_ldv_ = ldv_reader_.next(next_ldv_);
+    assumed_.theta_d = o.theta_d;
     init_covariance(a);
     window_.restart(layout_.n);
     while (next_fix_ < fixes_.size() && fixes_[next_fix_].t <= a.state.t + 1e-6) ++next_fix_;
@@ -93,7 +95,6 @@ class LdvCalibrationFilter final : public Navigator {
     ImuSample s = raw;
     s.dtheta -= gyro_bias_ * dt;
     s.dv -= accel_bias_ * dt;
-    const Vec3 v_before = ins_.state().v_n;
     ins_.update(s);
     NavState st = ins_.state();
     const auto [h, vu] = vertical_.at(st.t);
@@ -105,7 +106,8 @@ class LdvCalibrationFilter final : public Navigator {
     cov_elapsed_ += dt;
     if (cov_elapsed_ >= o_.covariance_interval_s - 1e-9) propagate_covariance();
 
-    accumulate_ldv(s, dt, (st.v_n - v_before) / dt);
+    // Kinematic acceleration from the accelerometers (Coriolis, 1e-3 m/s^2, left out).
+    accumulate_ldv(s, dt, st.q_b_n * s.dv / dt + Vec3(0.0, 0.0, -normal_gravity(st.pos.lat, st.pos.h)));
     while (next_fix_ < fixes_.size() && fixes_[next_fix_].t <= st.t + 0.5 * dt) {
       const GnssFix& fix = fixes_[next_fix_++];
       if (fix.t >= last_update_t_ + o_.update_interval_s - 0.5 * dt) dgps_update(fix);
@@ -157,24 +159,16 @@ class LdvCalibrationFilter final : public Navigator {
         window_.gap();
         continue;
       }
-      const LdvModel model(assumed_, o_.theta_d);
-      const Vec2 v_yz = model.velocity_m({x.v1, x.v2});
-      const Vec3 v_m(0.0, v_yz.x(), v_yz.y());
-      const Mat3 C = ins_.state().q_b_n.toRotationMatrix();
-      const Mat3 C_m_n = C * rot_z(assumed_.phi_mz);
-      const Vec3 w_b = s.dtheta / dt;
-      const Vec3 v_n = C_m_n * v_m - C * w_b.cross(lever_arm_) + accel_n * delay_;
-
+      const LdvVelocity lv = ldv_velocity_with_jacobian(assumed_, {x.v1, x.v2}, ins_.state().q_b_n.toRotationMatrix(), s.dtheta / dt, accel_n);
+      const LdvVelocityJacobian& j = lv.jacobian;
       MatX h = MatX::Zero(3, layout_.n);
-      h.block<3, 3>(0, kAttitude) = skew(v_n);
-      h.col(layout_.phi_mz) = C_m_n * v_m.cross(Vec3::UnitZ());
-      Eigen::Matrix<double, 3, 2> ct = Eigen::Matrix<double, 3, 2>::Zero();
-      ct.bottomRows<2>() = c_theta(v_yz, o_.theta_d + 0.5 * (assumed_.dtheta1 + assumed_.dtheta2));
-      h.block<3, 2>(0, layout_.dtheta) = C_m_n * ct;
-      if (layout_.scale >= 0) h.col(layout_.scale) = C_m_n * v_m;
-      if (layout_.lever_arm >= 0) h.block<3, 3>(0, layout_.lever_arm) = C * skew(w_b);
-      if (layout_.delay >= 0) h.col(layout_.delay) = -accel_n;
-      window_.add(x.t, v_n, h);
+      h.block<3, 3>(0, kAttitude) = j.attitude;
+      h.col(layout_.phi_mz) = j.phi_mz;
+      h.block<3, 2>(0, layout_.dtheta) = j.dtheta;
+      if (layout_.scale >= 0) h.col(layout_.scale) = j.scale;
+      if (layout_.lever_arm >= 0) h.block<3, 3>(0, layout_.lever_arm) = j.lever_arm;
+      if (layout_.delay >= 0) h.col(layout_.delay) = j.delay;
+      window_.add(x.t, lv.v_n, h);
     }
   }
 
@@ -271,18 +265,18 @@ class LdvCalibrationFilter final : public Navigator {
     ins_.set_state(st);
     gyro_bias_ += x.segment<3>(kGyroBias);
     accel_bias_.head<2>() += x.segment<2>(kAccelBias);
-    assumed_.phi_mz += x(layout_.phi_mz);
-    assumed_.dtheta1 += x(layout_.dtheta);
-    assumed_.dtheta2 += x(layout_.dtheta + 1);
-    if (layout_.scale >= 0) assumed_.scale += x(layout_.scale);
-    if (layout_.lever_arm >= 0) lever_arm_ += x.segment<3>(layout_.lever_arm);
-    if (layout_.delay >= 0) delay_ += x(layout_.delay);
+    assumed_.errors.phi_mz += x(layout_.phi_mz);
+    assumed_.errors.dtheta1 += x(layout_.dtheta);
+    assumed_.errors.dtheta2 += x(layout_.dtheta + 1);
+    if (layout_.scale >= 0) assumed_.errors.scale += x(layout_.scale);
+    if (layout_.lever_arm >= 0) assumed_.lever_arm_b += x.segment<3>(layout_.lever_arm);
+    if (layout_.delay >= 0) assumed_.delay_s += x(layout_.delay);
   }
 
   double sigma(int i) const { return i >= 0 ? std::sqrt(P_(i, i)) : 0.0; }
 
   void record(CalibrationEpoch& e) {
-    e.ldv = assumed_;
+    e.ldv = assumed_.errors;
     e.sigma_ldv = Vec3(sigma(layout_.phi_mz), sigma(layout_.dtheta), sigma(layout_.dtheta + 1));
     result_->series.push_back(e);
     publish();
@@ -290,13 +284,13 @@ class LdvCalibrationFilter final : public Navigator {
 
   void publish() {
     CalibrationResult& r = *result_;
-    r.ldv = assumed_;
+    r.ldv = assumed_.errors;
     r.sigma_ldv = Vec3(sigma(layout_.phi_mz), sigma(layout_.dtheta), sigma(layout_.dtheta + 1));
     r.sigma_scale = sigma(layout_.scale);
-    r.lever_arm_b = lever_arm_;
+    r.lever_arm_b = assumed_.lever_arm_b;
     if (layout_.lever_arm >= 0)
       r.sigma_lever_arm = Vec3(sigma(layout_.lever_arm), sigma(layout_.lever_arm + 1), sigma(layout_.lever_arm + 2));
-    r.delay_s = delay_;
+    r.delay_s = assumed_.delay_s;
     r.sigma_delay_s = sigma(layout_.delay);
     r.gyro_bias = gyro_bias_;
     r.accel_bias = accel_bias_;
@@ -317,9 +311,7 @@ class LdvCalibrationFilter final : public Navigator {
   ImuSample prev_sample_;
 
   Vec3 gyro_bias_, accel_bias_;
-  LdvErrors assumed_;
-  Vec3 lever_arm_ = Vec3::Zero();
-  double delay_ = 0.0;
+  LdvInstallation assumed_;
   MatX P_;
 
   Vec3 cov_force_ = Vec3::Zero();

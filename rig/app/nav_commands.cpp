@@ -58,16 +58,20 @@ nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem
 nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<std::filesystem::path>& calib,
                       const std::filesystem::path& out, std::optional<double> static_s, const GlobalOptions& global) {
   const rig::DriveInfo info = rig::read_drive_info(drive);
-  const nav::LdvErrors params = calib ? rig::read_calibration(*calib) : nav::LdvErrors{};
+  nav::LdvInstallation params;
+  params.theta_d = info.theta_d;
+  if (calib) params = rig::read_calibration(*calib, info.theta_d);
   nav::DrCounters counters;
   rig::ProgressBar bar("dr", !global.quiet);
   const nav::NavRunResult r = nav::run_navigation(drive, run_options(info, static_s),
-                                                  nav::dead_reckoning_navigator(drive, nav::LdvModel(params, info.theta_d), &counters),
+                                                  nav::dead_reckoning_navigator(drive, params, &counters),
                                                   [&](double f) { bar.update(f); });
   bar.finish();
   nlohmann::json j = rig::nav_run_json(r, drive);
   j["command"] = "dr";
-  j["ldv"] = rig::calibration_json(params);
+  j["ldv"] = rig::calibration_json(params.errors);
+  j["ldv"]["lever_arm_m"] = {params.lever_arm_b.x(), params.lever_arm_b.y(), params.lever_arm_b.z()};
+  j["ldv"]["delay_s"] = params.delay_s;
   j["ldv"]["theta_d_deg"] = info.theta_d / kDeg;
   j["ldv"]["source"] = calib ? std::filesystem::absolute(*calib).string() : std::string("design values");
   j["ldv_samples"] = counters.ldv_samples;

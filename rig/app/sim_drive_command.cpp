@@ -23,6 +23,7 @@ struct Overrides {
   std::optional<double> lat_deg, lon_deg, height_m, yaw_deg, static_s, speed_scale, imu_hz, truth_hz;
   std::optional<double> phi_mz_deg, dtheta1_deg, dtheta2_deg, ldv_scale, ldv_noise, ldv_dropout, ldv_rate;
   std::optional<std::vector<double>> lever_arm;
+  std::optional<double> ldv_delay;
   std::optional<double> gyro_bias, accel_bias, arw, vrw;
   std::optional<double> gnss_sigma_h, gnss_sigma_u, gnss_rate, outlier_fraction, outlier_m;
   std::vector<std::string> outages;
@@ -53,6 +54,7 @@ nav::ScenarioConfig config_from(const Overrides& o) {
   set_if(o.ldv_noise, c.ldv.noise_mps);
   set_if(o.ldv_dropout, c.ldv.dropout_fraction);
   set_if(o.ldv_rate, c.ldv.rate_hz);
+  set_if(o.ldv_delay, c.ldv.delay_s);
   if (o.lever_arm) c.ldv.lever_arm_b = nav::Vec3((*o.lever_arm)[0], (*o.lever_arm)[1], (*o.lever_arm)[2]);
   set_if(o.gyro_bias, c.imu.gyro_bias_deg_h);
   set_if(o.accel_bias, c.imu.accel_bias_ug);
@@ -120,6 +122,7 @@ void add_sim_drive_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--ldv-noise-mps", o->ldv_noise, "White noise per probe and sample (default 0.003)")->group(g)->check(CLI::NonNegativeNumber);
   cmd->add_option("--ldv-dropout-fraction", o->ldv_dropout, "Share of invalid samples, in bursts")->group(g)->check(CLI::Range(0.0, 0.99));
   cmd->add_option("--ldv-lever-arm-m", o->lever_arm, "LDV position relative to the IMU in b: X,Y,Z")->group(g)->expected(3)->delimiter(',');
+  cmd->add_option("--ldv-delay-s", o->ldv_delay, "Output delay: each sample reports the velocity of this long ago")->group(g)->check(CLI::NonNegativeNumber);
   cmd->add_option("--ldv-rate-hz", o->ldv_rate, "LDV output rate (divides the IMU rate)")->group(g)->check(CLI::PositiveNumber);
   g = "IMU";
   cmd->add_option("--imu-hz", o->imu_hz, "IMU rate (default 100)")->group(g)->check(CLI::PositiveNumber);

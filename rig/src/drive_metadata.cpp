@@ -24,6 +24,7 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
   constexpr double kUg = 1e-6 * 9.80665;
   nlohmann::json truth_ldv = calibration_json(c.ldv.truth);
   truth_ldv["lever_arm_m"] = vec_json(c.ldv.lever_arm_b, 1.0);
+  truth_ldv["delay_s"] = c.ldv.delay_s;
   truth_ldv["noise_mps"] = c.ldv.noise_mps;
   truth_ldv["dropout_fraction"] = c.ldv.dropout_fraction;
   return {
@@ -66,14 +67,23 @@ DriveInfo read_drive_info(const std::filesystem::path& dir) {
   return info;
 }
 
-nav::LdvErrors read_calibration(const std::filesystem::path& path) {
+nav::LdvInstallation read_calibration(const std::filesystem::path& path, double theta_d) {
   const nlohmann::json j = read_json_file(path);
-  nav::LdvErrors e;
+  nav::LdvInstallation ldv;
+  ldv.theta_d = theta_d;
+  nav::LdvErrors& e = ldv.errors;
   e.phi_mz = require_number(j, "phi_mz_deg", path) * kDeg;
   e.dtheta1 = require_number(j, "dtheta1_deg", path) * kDeg;
   e.dtheta2 = require_number(j, "dtheta2_deg", path) * kDeg;
   e.scale = number_or(j, "scale", 0.0, path);
-  return e;
+  if (j.contains("lever_arm_m")) {
+    const nlohmann::json& l = j["lever_arm_m"];
+    if (!l.is_array() || l.size() != 3 || !l[0].is_number() || !l[1].is_number() || !l[2].is_number())
+      throw InputError(path.string() + ": key 'lever_arm_m' must be an array of 3 numbers (x, y, z in m)");
+    ldv.lever_arm_b = nav::Vec3(l[0].get<double>(), l[1].get<double>(), l[2].get<double>());
+  }
+  ldv.delay_s = number_or(j, "delay_s", 0.0, path);
+  return ldv;
 }
 
 }  // namespace ldvrig::rig

@@ -50,7 +50,7 @@ BENCHMARK(BM_Mechanization)->Unit(benchmark::kMicrosecond);
 
 void BM_DeadReckoning(benchmark::State& state) {
   const std::vector<ImuSample>& imu = drive_minute();
-  const LdvModel model(LdvErrors{-0.005, -0.02, 0.0002, 0.0});
+  const LdvInstallation model{LdvErrors{-0.005, -0.02, 0.0002, 0.0}, Vec3(0.1, 0.8, -0.3), 0.002};
   for (auto _ : state) {
     NavState start;
     start.pos = {0.49, 1.97, 50.0};

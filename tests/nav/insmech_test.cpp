@@ -6,32 +6,23 @@
 #include <numbers>
 
 #include "ldvrig/nav/imu_synthesis.hpp"
+#include "trajectories.hpp"
 
 using namespace ldvrig::nav;
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
-const Geodetic kStart{28.2 * kDeg, 112.9 * kDeg, 50.0};
-
-// A wild but smooth trajectory: weaving, pitching, rolling and accelerating.
-NavState wild(double t, const NavState* prev) {
-  NavState s;
-  s.t = t;
-  s.q_b_n = Quat(dcm_from_euler({0.05 * std::sin(1.3 * t), 0.04 * std::cos(0.7 * t), 0.3 * t + 0.5 * std::sin(0.2 * t)}));
-  s.v_n = Vec3(8.0 * std::cos(0.3 * t), 8.0 * std::sin(0.3 * t) + 2.0, 0.3 * std::sin(2.0 * t));
-  s.pos = prev ? position_update(prev->pos, prev->v_n, s.v_n, t - prev->t) : kStart;
-  return s;
-}
+const Geodetic kStart = ldvrig::test::kChangsha;
+using ldvrig::test::wild_trajectory;
 }  // namespace
 
 TEST(Insmech, MechanizationInvertsTheSynthesizerExactly) {
   const double dt = 0.01;
-  NavState truth = wild(0.0, nullptr);
+  NavState truth = wild_trajectory(0.0, nullptr);
   ImuSynthesizer synth(truth);
   Strapdown ins(truth);
   double worst_pos = 0.0, worst_att = 0.0, worst_vel = 0.0;
   for (int k = 1; k <= 60000; ++k) {  // ten minutes
-    const NavState next = wild(k * dt, &truth);
+    const NavState next = wild_trajectory(k * dt, &truth);
     ins.update(synth.next(next));
     truth = next;
     worst_pos = std::max(worst_pos, enu_offset(truth.pos, ins.state().pos).norm());

@@ -66,6 +66,11 @@ TEST(LdvModel, CThetaMatchesFiniteDifferences) {
   }
 }
 
+TEST(LdvModel, GeneralCThetaReducesToTheDesignOne) {
+  const Vec2 v(15.0, -0.8);
+  EXPECT_TRUE(c_theta(v, kDesignInclinationRad, kDesignInclinationRad).isApprox(c_theta(v), 1e-12));
+}
+
 TEST(LdvModel, PaperPrintedCThetaHasTheOppositeSign) {
   for (const Vec2& v : {Vec2(10.0, 0.0), Vec2(15.0, -0.8)}) {
     EXPECT_TRUE(paper_c_theta(v).isApprox(-c_theta(v), 1e-12)) << v.transpose();

@@ -33,7 +33,7 @@ TEST_F(SimulatorFloor, PureInsFollowsTruthWithinADecimetreOver2Hours) {
 
 TEST_F(SimulatorFloor, DeadReckoningFollowsTruthWithinADecimetreAnd5cm) {
   DrCounters counters;
-  const NavRunResult r = run_navigation(dir_->path(), NavRunOptions{}, dead_reckoning_navigator(dir_->path(), LdvModel(), &counters));
+  const NavRunResult r = run_navigation(dir_->path(), NavRunOptions{}, dead_reckoning_navigator(dir_->path(), LdvInstallation{}, &counters));
   ASSERT_TRUE(r.vs_truth.has_value());
   EXPECT_LT(r.vs_truth->max_horizontal_m, 0.1);
   EXPECT_LT(r.vs_truth->max_altitude_m, 0.05);

@@ -1,25 +1,26 @@
 #pragma once
 // Dead reckoning from the three gyros and the 2D LDV, with height and no GNSS (the paper's
 // Figs. 7 and 10): the attitude update of the mechanization, the LDV's exact inverse with the
-// given parameters rotated by phi_mz into b and by C_b_n into n, and the trapezoidal position
+// given parameters rotated by phi_mz into b and by C_b_n into n (less the lever arm's rotation,
+// plus the delay's acceleration, where the calibration has them), and the trapezoidal position
 // update. While the LDV's samples are invalid the last valid velocity in b is held.
 #include <filesystem>
 
 #include "ldvrig/nav/drive_io.hpp"
-#include "ldvrig/nav/ldv_model.hpp"
+#include "ldvrig/nav/ldv_installation.hpp"
 #include "ldvrig/nav/navigation_run.hpp"
 
 namespace ldvrig::nav {
 
 class DeadReckoner {
  public:
-  DeadReckoner(const NavState& start, const ImuSample& prev_sample, const LdvModel& ldv);
+  DeadReckoner(const NavState& start, const ImuSample& prev_sample, const LdvInstallation& ldv);
   // One IMU epoch; ldv is the LDV sample for this epoch, or null to hold the last valid one.
   void update(const ImuSample& s, const LdvSample* ldv);
   const NavState& state() const { return cur_; }
 
  private:
-  LdvModel ldv_;
+  LdvInstallation ldv_;
   NavState cur_, prev_;
   ImuSample prev_sample_;
   Vec3 v_b_ = Vec3::Zero();
@@ -31,7 +32,7 @@ struct DrCounters {
 };
 
 // A navigator that reads ldv.csv alongside the IMU; counters are filled as it runs.
-NavigatorFactory dead_reckoning_navigator(const std::filesystem::path& drive_dir, const LdvModel& ldv,
+NavigatorFactory dead_reckoning_navigator(const std::filesystem::path& drive_dir, const LdvInstallation& ldv,
                                           DrCounters* counters = nullptr);
 
 }  // namespace ldvrig::nav

@@ -74,6 +74,9 @@ double doppler_from_speed(double speed_mps, double wavelength_m = kWavelengthM);
 // Jacobian (rows vy, vz) of the velocity computed with the design inclination, with respect
 // to (dtheta_1, dtheta_2), at the velocity (vy, vz): dV_m = C_theta * dtheta (eq. 7).
 Eigen::Matrix2d c_theta(const Vec2& v_yz, double theta_d = kDesignInclinationRad);
+// The same where the velocity is computed with the inclinations theta1 and theta2 (exact: the
+// inverse of the 2x2 model times the derivative of each probe's speed by its inclination).
+Eigen::Matrix2d c_theta(const Vec2& v_yz, double theta1, double theta2);
 
 // The paper's printed eq. (7) C_theta (its non-zero rows), from the probe speeds; equals
 // -c_theta(). Kept to document and test the erratum.

@@ -45,6 +45,7 @@ struct LdvSimSpec {
   double dropout_fraction = 0.0;        // share of samples marked invalid
   double dropout_mean_samples = 20.0;   // mean length of a dropout burst
   Vec3 lever_arm_b = Vec3::Zero();      // m, LDV relative to the IMU, in b
+  double delay_s = 0.0;                 // each sample reports the velocity of delay_s before its time
   double rate_hz = 100.0;
 };
 

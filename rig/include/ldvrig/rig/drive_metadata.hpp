@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ldvrig/nav/drive_simulator.hpp"
+#include "ldvrig/nav/ldv_installation.hpp"
 
 namespace ldvrig::rig {
 
@@ -23,8 +24,8 @@ struct DriveInfo {
 // Reads drive.json if the folder has one; a drive without it gets the defaults above.
 DriveInfo read_drive_info(const std::filesystem::path& drive_dir);
 
-// calib.json: phi_mz_deg, dtheta1_deg, dtheta2_deg (and optionally scale).
-nav::LdvErrors read_calibration(const std::filesystem::path& path);
+// calib.json: phi_mz_deg, dtheta1_deg, dtheta2_deg; optionally scale, lever_arm_m, delay_s.
+nav::LdvInstallation read_calibration(const std::filesystem::path& path, double theta_d);
 nlohmann::json calibration_json(const nav::LdvErrors& e);
 
 }  // namespace ldvrig::rig

@@ -1,0 +1,43 @@
+#pragma once
+// The LDV as installed on the vehicle: its error parameters, where it sits relative to the IMU
+// and how late its output is. Turns one LDV sample into the IMU's velocity in n, and gives the
+// Jacobian of that velocity's error with respect to every LDV parameter (the rows of eq. 10
+// and of the optional states). Dead reckoning and the calibration filter share it.
+#include <optional>
+
+#include "ldvrig/nav/ldv_model.hpp"
+
+namespace ldvrig::nav {
+
+struct LdvInstallation {
+  LdvErrors errors;
+  Vec3 lever_arm_b = Vec3::Zero();  // m, LDV relative to the IMU, in b
+  double delay_s = 0.0;             // the LDV reports the velocity of delay_s ago
+  double theta_d = kDesignInclinationRad;
+};
+
+// Jacobian of (computed - true) IMU velocity in n with respect to the truth minus the assumed
+// value of each parameter, and to the INS attitude error phi.
+struct LdvVelocityJacobian {
+  Mat3 attitude;                           // (V_n x)
+  Vec3 phi_mz;
+  Eigen::Matrix<double, 3, 2> dtheta;
+  Vec3 scale;
+  Mat3 lever_arm;
+  Vec3 delay;
+};
+
+// The IMU's velocity in n from one LDV sample (the IMU moving along Y_m, without side slip); rate_b: angular rate of b (gyro), accel_n:
+// acceleration in n (for the delay).
+Vec3 ldv_velocity_n(const LdvInstallation& ldv, const ProbeSpeeds& speeds, const Mat3& C_b_n, const Vec3& rate_b,
+                    const Vec3& accel_n);
+
+struct LdvVelocity {
+  Vec3 v_n;
+  LdvVelocityJacobian jacobian;
+};
+// The same with its Jacobian, for the filter.
+LdvVelocity ldv_velocity_with_jacobian(const LdvInstallation& ldv, const ProbeSpeeds& speeds, const Mat3& C_b_n,
+                                       const Vec3& rate_b, const Vec3& accel_n);
+
+}  // namespace ldvrig::nav
