@@ -102,6 +102,7 @@ class LdvCalibrationFilter final : public Navigator {
     st.v_n.z() = vu;
     ins_.set_state(st);
 
+    track_maneuvers(st);
     cov_force_ += st.q_b_n * s.dv;
     cov_elapsed_ += dt;
     if (cov_elapsed_ >= o_.covariance_interval_s - 1e-9) propagate_covariance();
@@ -131,6 +132,20 @@ class LdvCalibrationFilter final : public Navigator {
     if (layout_.lever_arm >= 0)
       P_.block(layout_.lever_arm, layout_.lever_arm, 3, 3).diagonal().setConstant(o_.prior_lever_arm_m * o_.prior_lever_arm_m);
     if (layout_.delay >= 0) P_(layout_.delay, layout_.delay) = o_.prior_delay_s * o_.prior_delay_s;
+  }
+
+  // Every 0.1 s: heading and speed changes while moving.
+  void track_maneuvers(const NavState& st) {
+    if (st.t - maneuver_t_ < 0.1) return;
+    const double speed = st.v_n.head<2>().norm();
+    const double yaw = euler_from_dcm(st.q_b_n.toRotationMatrix()).yaw;
+    if (maneuver_t_ > 0.0) {
+      if (speed > 1.0) result_->turned_deg += std::abs(std::remainder(yaw - maneuver_yaw_, 2.0 * std::numbers::pi)) / kDeg;
+      result_->speed_changes_mps += std::abs(speed - maneuver_speed_);
+    }
+    maneuver_t_ = st.t;
+    maneuver_yaw_ = yaw;
+    maneuver_speed_ = speed;
   }
 
   void propagate_covariance() {
@@ -314,6 +329,7 @@ class LdvCalibrationFilter final : public Navigator {
   LdvInstallation assumed_;
   MatX P_;
 
+  double maneuver_t_ = 0.0, maneuver_yaw_ = 0.0, maneuver_speed_ = 0.0;
   Vec3 cov_force_ = Vec3::Zero();
   double cov_elapsed_ = 0.0;
 

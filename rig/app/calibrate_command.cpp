@@ -21,7 +21,9 @@ struct CalibrateArgs {
   std::filesystem::path drive, out = "calib.json";
   std::optional<double> static_s;
   nav::CalibrationOptions filter;
-  double warn_sigma_deg = 0.01;
+  // 0.002 deg of phi_mz is 0.7 m across 20 km; 0.005 deg of dtheta is 0.2 m of height per 20 km.
+  double warn_phi_mz_deg = 0.002;
+  double warn_dtheta_deg = 0.005;
 };
 
 std::filesystem::path convergence_path_for(const std::filesystem::path& json) {
@@ -42,21 +44,24 @@ void write_convergence(const std::filesystem::path& csv, const std::vector<nav::
 // A parameter whose sigma has not come down is not a calibration: say so, and say why.
 nlohmann::json observability_warnings(const nav::CalibrationResult& r, const CalibrateArgs& a) {
   nlohmann::json w = nlohmann::json::array();
-  const double limit = a.warn_sigma_deg * kDeg;
-  const auto check = [&](const char* name, double sigma, const char* needs) {
-    if (sigma > limit)
+  const auto check = [&](const char* name, double sigma, double limit_deg, const std::string& needs) {
+    if (sigma > limit_deg * kDeg)
       w.push_back(fmt::format("{} not calibrated: its sigma {:.4f} deg is above {:.4f} deg; {}", name, sigma / kDeg,
-                              a.warn_sigma_deg, needs));
+                              limit_deg, needs));
   };
-  check("phi_mz", r.sigma_ldv.x(),
-        "the heading misalignment separates from the INS heading error only when the vehicle turns and changes speed: "
-        "drive a route with turns, stops and starts");
-  const char* incl = a.filter.estimate_scale
-                         ? "with the scale factor estimated, dtheta_1 + dtheta_2 and the scale both stretch the forward speed "
-                           "and part only through the vertical velocity: drive grades up and down, or fix the scale"
-                         : "the inclinations show in the forward and vertical speed: drive longer at speed, over grades";
-  check("dtheta1", r.sigma_ldv.y(), incl);
-  check("dtheta2", r.sigma_ldv.z(), incl);
+  check("phi_mz", r.sigma_ldv.x(), a.warn_phi_mz_deg,
+        fmt::format("the heading misalignment separates from the INS heading error only when the vehicle turns and "
+                    "changes speed, and this drive turned {:.0f} deg and changed speed by {:.0f} m/s in all: drive a "
+                    "route with turns, stops and starts",
+                    r.turned_deg, r.speed_changes_mps));
+  const std::string incl =
+      a.filter.estimate_scale
+          ? std::string("with the scale factor estimated, dtheta_1 + dtheta_2 and the scale both stretch the forward "
+                        "speed and part only through the vertical velocity: drive grades up and down, or leave the "
+                        "scale out")
+          : std::string("the inclinations show in the forward and vertical speed: drive longer at speed");
+  check("dtheta1", r.sigma_ldv.y(), a.warn_dtheta_deg, incl);
+  check("dtheta2", r.sigma_ldv.z(), a.warn_dtheta_deg, incl);
   return w;
 }
 
@@ -96,6 +101,7 @@ void run_calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   j["rejected_fixes"] = r.rejected_fixes;
   j["ldv_rows_skipped"] = r.ldv_rows_skipped;
   j["outage_restarts"] = r.outage_restarts;
+  j["maneuvers"] = {{"turned_deg", r.turned_deg}, {"speed_changes_mps", r.speed_changes_mps}};
   j["options"] = {{"estimate_scale", fo.estimate_scale},
                   {"estimate_lever_arm", fo.estimate_lever_arm},
                   {"estimate_delay", fo.estimate_delay},
@@ -145,7 +151,8 @@ void add_calibrate_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--lever-arm,!--no-lever-arm", a->filter.estimate_lever_arm, "Estimate the IMU-to-LDV lever arm")->capture_default_str();
   cmd->add_flag("--delay,!--no-delay", a->filter.estimate_delay, "Estimate the LDV output delay")->capture_default_str();
   cmd->add_option("--gate-sigma", a->filter.gate_sigma, "Innovation gate, as a normal sigma turned into a chi-square quantile")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--warn-sigma-deg", a->warn_sigma_deg, "Warn that a parameter is not calibrated above this sigma")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--warn-phi-mz-deg", a->warn_phi_mz_deg, "Warn that phi_mz is not calibrated above this sigma")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--warn-dtheta-deg", a->warn_dtheta_deg, "Warn that dtheta1 or dtheta2 is not calibrated above this sigma")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->callback([a, &global] { run_calibrate(*a, global); });
 }
 

@@ -146,3 +146,54 @@ TEST_F(Cli, BadInputEndsWithExitCode2AndSaysWhatToFix) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("/no/such/drive"));
 }
+
+TEST_F(Cli, CalibrateWritesTheKeysAndTheConvergenceSeries) {
+  const auto calib = scratch_.path() / "calib.json";
+  const Result r = run_ldvrig("-q calibrate " + drive().string() + " --out " + calib.string(), scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = json_at(calib);
+  for (const char* k : {"phi_mz_deg", "dtheta1_deg", "dtheta2_deg", "sigma_phi_mz_deg", "sigma_dtheta1_deg",
+                        "sigma_dtheta2_deg", "gyro_bias_deg_h", "accel_bias_ug", "options", "rejected_fixes", "warnings"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  // The drive carries the paper's values; a 10-minute drive gets them to a few thousandths of a degree.
+  EXPECT_NEAR(j["phi_mz_deg"].get<double>(), -0.28691, 3.0 * j["sigma_phi_mz_deg"].get<double>());
+  EXPECT_NEAR(j["dtheta1_deg"].get<double>(), -1.21587, 3.0 * j["sigma_dtheta1_deg"].get<double>());
+  EXPECT_THAT(slurp(scratch_.path() / "calib_convergence.csv"), ::testing::StartsWith("t,phi_mz_deg,dtheta1_deg,"));
+  // And dr reads it.
+  const Result dr = run_ldvrig("-q dr " + drive().string() + " --calib " + calib.string() + " --out " +
+                               (scratch_.path() / "dr.json").string(), scratch_.path());
+  EXPECT_EQ(dr.exit_code, 0) << dr.err;
+}
+
+TEST_F(Cli, CalibrateWarnsWhenTheDriveHasNoManeuvers) {
+  const auto straight = scratch_.path() / "straight";
+  ASSERT_EQ(run_ldvrig("-q sim-drive --scenario straight --seed 2 --out " + straight.string(), scratch_.path()).exit_code, 0);
+  const Result r = run_ldvrig("-q calibrate " + straight.string() + " --out " + (scratch_.path() / "c.json").string(),
+                              scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("WARNING: phi_mz not calibrated"));
+  EXPECT_THAT(r.err, HasSubstr("turned 0 deg"));
+  const nlohmann::json j = json_at(scratch_.path() / "c.json");
+  EXPECT_FALSE(j["calibrated"].get<bool>());
+}
+
+TEST_F(Cli, CalibrateRefusesBadDrivesWithExitCode2) {
+  const auto bad = scratch_.path() / "bad";
+  std::filesystem::copy(drive(), bad);
+  std::string ldv = slurp(bad / "ldv.csv");
+  ldv.replace(ldv.find("\n", ldv.size() / 2) + 1, 0, "1.0e9,nan,1,1\n");
+  std::ofstream(bad / "ldv.csv", std::ios::trunc) << ldv;
+  Result r = run_ldvrig("-q calibrate " + bad.string() + " --out " + (scratch_.path() / "c.json").string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("ldv.csv:"));
+  EXPECT_THAT(r.err, HasSubstr("column 'v1': not a finite number"));
+
+  std::filesystem::copy_file(drive() / "ldv.csv", bad / "ldv.csv", std::filesystem::copy_options::overwrite_existing);
+  std::string gnss = slurp(bad / "gnss.csv");
+  const std::size_t line3 = gnss.find('\n', gnss.find('\n') + 1) + 1;
+  gnss.insert(line3, "0,28.2,112.9,50,0.1,0.1,0.02\n");  // time going backwards
+  std::ofstream(bad / "gnss.csv", std::ios::trunc) << gnss;
+  r = run_ldvrig("-q calibrate " + bad.string() + " --out " + (scratch_.path() / "c.json").string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("gnss.csv:3: time goes backwards or repeats"));
+}
