@@ -67,9 +67,7 @@ AlignmentResult align_static(const std::vector<ImuSample>& samples, const Geodet
   double last_update = t0;
   for (const ImuSample& raw : samples) {
     const double dt = raw.t - ins.state().t;
-    ImuSample s = raw;
-    s.dtheta -= gyro_bias * dt;
-    s.dv -= accel_bias * dt;
+    const ImuSample s = without_biases(raw, gyro_bias, accel_bias, dt);
     ins.update(s);
     NavState st = ins.state();
     st.pos = position;  // it stands still: position is known

@@ -54,6 +54,10 @@ Quat attitude_update(const Quat& q_b_n, const Vec3& body_rotation, const FrameRa
   return q;
 }
 
+ImuSample without_biases(const ImuSample& s, const Vec3& gyro_bias, const Vec3& accel_bias, double dt) {
+  return {s.t, s.dtheta - gyro_bias * dt, s.dv - accel_bias * dt};
+}
+
 Strapdown::Strapdown(const NavState& initial, const ImuSample& prev_sample)
     : cur_(initial), prev_(initial), prev_sample_(prev_sample) {}
 

@@ -92,15 +92,10 @@ class LdvCalibrationFilter final : public Navigator {
 
   void update(const ImuSample& raw) override {
     const double dt = raw.t - ins_.state().t;
-    ImuSample s = raw;
-    s.dtheta -= gyro_bias_ * dt;
-    s.dv -= accel_bias_ * dt;
+    const ImuSample s = without_biases(raw, gyro_bias_, accel_bias_, dt);
     ins_.update(s);
-    NavState st = ins_.state();
-    const auto [h, vu] = vertical_.at(st.t);
-    st.pos.h = h;
-    st.v_n.z() = vu;
-    ins_.set_state(st);
+    follow_vertical_reference(ins_, vertical_);
+    const NavState& st = ins_.state();
 
     track_maneuvers(st);
     cov_force_ += st.q_b_n * s.dv;
@@ -199,7 +194,7 @@ class LdvCalibrationFilter final : public Navigator {
     const double span = fix.t - window_t0_;
     const bool full = window_open_ && span <= o_.max_interval_s + 1e-9;
     if (window_open_ && !full) ++result_->outage_restarts;
-    const bool with_ldv = full && window_.valid_time >= 0.8 * span;
+    const bool with_ldv = full && window_.valid_time >= o_.min_ldv_coverage * span;
     if (full && !with_ldv) ++result_->ldv_rows_skipped;
     const int rows = full ? (with_ldv ? 7 : 4) : 2;
 

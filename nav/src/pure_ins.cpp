@@ -30,6 +30,14 @@ std::pair<double, double> VerticalReference::at(double t) {
   return {h, (hb - ha) / (tb - ta)};
 }
 
+void follow_vertical_reference(Strapdown& ins, VerticalReference& reference) {
+  NavState st = ins.state();
+  const auto [h, vu] = reference.at(st.t);
+  st.pos.h = h;
+  st.v_n.z() = vu;
+  ins.set_state(st);
+}
+
 namespace {
 
 class PureIns final : public Navigator {
@@ -37,11 +45,7 @@ class PureIns final : public Navigator {
   PureIns(const AlignmentResult& a, const DriveReferences& refs) : ins_(a.state, a.last_sample), vertical_(refs) {}
   void update(const ImuSample& s) override {
     ins_.update(s);
-    NavState st = ins_.state();
-    const auto [h, vu] = vertical_.at(st.t);
-    st.pos.h = h;
-    st.v_n.z() = vu;
-    ins_.set_state(st);
+    follow_vertical_reference(ins_, vertical_);
   }
   const NavState& state() const override { return ins_.state(); }
 

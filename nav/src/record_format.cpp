@@ -14,6 +14,12 @@ Geodetic geodetic_from_deg(double lat_deg, double lon_deg, double h) {
   if (std::abs(lon_deg) > 360.0) throw std::invalid_argument("lon_deg must lie in [-360, 360]");
   return {lat_deg * kDeg, lon_deg * kDeg, h};
 }
+
+void put_geodetic(const Geodetic& p, std::span<double> v) {
+  v[1] = p.lat / kDeg;
+  v[2] = p.lon / kDeg;
+  v[3] = p.h;
+}
 }  // namespace
 
 ImuSample RecordFormat<ImuSample>::from(std::span<const double> v) {
@@ -48,9 +54,7 @@ GnssFix RecordFormat<GnssFix>::from(std::span<const double> v) {
 }
 void RecordFormat<GnssFix>::to(const GnssFix& r, std::span<double> v) {
   v[0] = r.t;
-  v[1] = r.pos.lat / kDeg;
-  v[2] = r.pos.lon / kDeg;
-  v[3] = r.pos.h;
+  put_geodetic(r.pos, v);
   for (int i = 0; i < 3; ++i) v[4 + i] = r.sigma_enu[i];
 }
 
@@ -64,9 +68,7 @@ TruthSample RecordFormat<TruthSample>::from(std::span<const double> v) {
 }
 void RecordFormat<TruthSample>::to(const TruthSample& r, std::span<double> v) {
   v[0] = r.t;
-  v[1] = r.pos.lat / kDeg;
-  v[2] = r.pos.lon / kDeg;
-  v[3] = r.pos.h;
+  put_geodetic(r.pos, v);
   for (int i = 0; i < 3; ++i) v[4 + i] = r.v_n[i];
   v[7] = r.attitude.pitch / kDeg;
   v[8] = r.attitude.roll / kDeg;

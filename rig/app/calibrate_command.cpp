@@ -144,9 +144,7 @@ void add_calibrate_command(CLI::App& app, const GlobalOptions& global) {
       "phi_mz_deg, dtheta1_deg, dtheta2_deg, sigma_*_deg, biases, options, rejected_fixes, warnings) and the\n"
       "convergence series (paper Fig. 8) as <stem>_convergence.csv beside it; `ldvrig dr DIR --calib OUT` then\n"
       "gives the paper's Fig. 10.");
-  cmd->add_option("drive", a->drive, "Drive folder")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--out", a->out, "calib.json to write")->capture_default_str();
-  cmd->add_option("--static-s", a->static_s, "Alignment period (default: drive.json's static_s, else 780)")->check(CLI::PositiveNumber);
+  add_drive_options(cmd, a->drive, a->out, a->static_s, "calib.json to write");
   cmd->add_flag("--scale,!--no-scale", a->filter.estimate_scale, "Estimate a common LDV scale factor")->capture_default_str();
   cmd->add_flag("--lever-arm,!--no-lever-arm", a->filter.estimate_lever_arm, "Estimate the IMU-to-LDV lever arm")->capture_default_str();
   cmd->add_flag("--delay,!--no-delay", a->filter.estimate_delay, "Estimate the LDV output delay")->capture_default_str();

@@ -17,6 +17,10 @@ struct GlobalOptions {
   std::string command_line;
 };
 
+// The options every command over a drive folder takes: the folder, --out and --static-s.
+void add_drive_options(CLI::App* cmd, std::filesystem::path& drive, std::filesystem::path& out,
+                       std::optional<double>& static_s, const std::string& out_help);
+
 void add_sim_drive_command(CLI::App& app, const GlobalOptions& global);
 void add_ins_command(CLI::App& app, const GlobalOptions& global);
 void add_dr_command(CLI::App& app, const GlobalOptions& global);

@@ -79,6 +79,13 @@ nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<st
   return finish(j, r, out);
 }
 
+void add_drive_options(CLI::App* cmd, std::filesystem::path& drive, std::filesystem::path& out,
+                       std::optional<double>& static_s, const std::string& out_help) {
+  cmd->add_option("drive", drive, "Drive folder")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--out", out, out_help)->capture_default_str();
+  cmd->add_option("--static-s", static_s, "Alignment period (default: drive.json's static_s, else 780)")->check(CLI::PositiveNumber);
+}
+
 void add_ins_command(CLI::App& app, const GlobalOptions& global) {
   struct Args {
     std::filesystem::path drive, out = "ins.json";
@@ -90,9 +97,7 @@ void add_ins_command(CLI::App& app, const GlobalOptions& global) {
       "Static alignment, then pure inertial navigation over a drive (paper Fig. 5).\n"
       "Writes OUT (JSON: max_horizontal_error_m against DGPS, max_horizontal_error_truth_m with truth)\n"
       "and OUT's error time series as <stem>_errors.csv beside it.");
-  cmd->add_option("drive", a->drive, "Drive folder")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--out", a->out, "JSON summary to write")->capture_default_str();
-  cmd->add_option("--static-s", a->static_s, "Alignment period (default: drive.json's static_s, else 780)")->check(CLI::PositiveNumber);
+  add_drive_options(cmd, a->drive, a->out, a->static_s, "JSON summary to write");
   cmd->callback([a, &global] { print_summary("ins", run_ins(a->drive, a->out, a->static_s, global), a->out); });
 }
 
@@ -109,10 +114,8 @@ void add_dr_command(CLI::App& app, const GlobalOptions& global) {
       "Without --calib the LDV's design values; with it the calibrated parameters. Writes OUT (JSON:\n"
       "max_horizontal_error_m, max_altitude_error_m, distance_m, and the same with _truth appended where\n"
       "the drive has truth) and its error time series as <stem>_errors.csv beside it.");
-  cmd->add_option("drive", a->drive, "Drive folder")->required()->check(CLI::ExistingDirectory);
+  add_drive_options(cmd, a->drive, a->out, a->static_s, "JSON summary to write");
   cmd->add_option("--calib", a->calib, "calib.json with phi_mz_deg, dtheta1_deg, dtheta2_deg")->check(CLI::ExistingFile);
-  cmd->add_option("--out", a->out, "JSON summary to write")->capture_default_str();
-  cmd->add_option("--static-s", a->static_s, "Alignment period (default: drive.json's static_s, else 780)")->check(CLI::PositiveNumber);
   cmd->callback([a, &global] { print_summary("dr", run_dr(a->drive, a->calib, a->out, a->static_s, global), a->out); });
 }
 

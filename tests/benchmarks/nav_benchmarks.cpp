@@ -8,6 +8,7 @@
 #include "ldvrig/nav/dead_reckoning.hpp"
 #include "ldvrig/nav/drive_simulator.hpp"
 #include "ldvrig/nav/imu_synthesis.hpp"
+#include "ldvrig/nav/ldv_calibration.hpp"
 
 using namespace ldvrig::nav;
 
@@ -66,7 +67,18 @@ void BM_DeadReckoning(benchmark::State& state) {
 }
 BENCHMARK(BM_DeadReckoning)->Unit(benchmark::kMicrosecond);
 
-// Reading a whole paper-scenario drive (simulated once into the temp folder and kept there).
+// A paper-scenario drive, simulated once into the temp folder and kept there.
+std::filesystem::path paper_drive() {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ldvrig-bench-paper-drive";
+  if (!std::filesystem::exists(dir / "truth.csv")) {
+    DriveWriter w(dir);
+    simulate_drive(scenario_defaults("paper"), w);
+    w.close();
+  }
+  return dir;
+}
+
+// Reading a whole paper-scenario drive.
 template <class Record>
 std::size_t read_records(const std::filesystem::path& dir) {
   DriveReader<Record> r(dir);
@@ -77,12 +89,7 @@ std::size_t read_records(const std::filesystem::path& dir) {
 }
 
 void BM_ReadPaperDrive(benchmark::State& state) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ldvrig-bench-paper-drive";
-  if (!std::filesystem::exists(dir / "truth.csv")) {
-    DriveWriter w(dir);
-    simulate_drive(scenario_defaults("paper"), w);
-    w.close();
-  }
+  const std::filesystem::path dir = paper_drive();
   std::int64_t bytes = 0;
   for (const char* f : {"imu.csv", "ldv.csv", "gnss.csv", "truth.csv"})
     bytes += static_cast<std::int64_t>(std::filesystem::file_size(dir / f));
@@ -94,5 +101,19 @@ void BM_ReadPaperDrive(benchmark::State& state) {
   state.SetBytesProcessed(state.iterations() * bytes);
 }
 BENCHMARK(BM_ReadPaperDrive)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The whole calibration of a paper-scenario drive (reading, alignment, filter), per IMU epoch.
+void BM_CalibratePaperDrive(benchmark::State& state) {
+  const std::filesystem::path dir = paper_drive();
+  std::int64_t epochs = 0;
+  for (auto _ : state) {
+    auto result = std::make_shared<CalibrationResult>();
+    const NavRunResult r = run_navigation(dir, NavRunOptions{}, ldv_calibration_navigator(dir, CalibrationOptions{}, result));
+    epochs = static_cast<std::int64_t>((r.duration_s + 780.0) * 100.0);
+    benchmark::DoNotOptimize(result->ldv);
+  }
+  state.SetItemsProcessed(state.iterations() * epochs);
+}
+BENCHMARK(BM_CalibratePaperDrive)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace

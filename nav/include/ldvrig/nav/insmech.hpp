@@ -39,6 +39,9 @@ Geodetic position_update(const Geodetic& p, const Vec3& v_prev, const Vec3& v_cu
 // q_k = q(n(k-1) -> n(k)) * q_{k-1} * q(b(k) -> b(k-1)).
 Quat attitude_update(const Quat& q_b_n, const Vec3& body_rotation, const FrameRates& mid, double dt);
 
+// The sample with the gyro and accelerometer biases (rad/s, m/s^2, in b) taken out.
+ImuSample without_biases(const ImuSample& s, const Vec3& gyro_bias, const Vec3& accel_bias, double dt);
+
 // The mechanization as a running integrator.
 class Strapdown {
  public:

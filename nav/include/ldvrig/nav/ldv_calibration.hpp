@@ -22,7 +22,8 @@
 // A fix whose normalized innovation squared fails the chi-square gate is rejected and counted;
 // the next interval then starts from the last accepted fix (up to max_interval_s). During an
 // outage the INS runs free and the covariance grows; the first fix after it restarts the
-// intervals with a position-only update.
+// intervals with a position-only update. An interval with an LDV dropout in it is updated without
+// the LDV rows: an average over part of the interval would not cancel the road's jolts.
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,7 @@ struct CalibrationOptions {
   double gate_sigma = 3.72;           // gate on NIS at the chi-square quantile of this normal sigma (p = 0.9999)
   double ldv_noise_mps = 0.003;       // per probe and sample
   double ldv_model_sigma_mps = 0.002; // what the linear model of the LDV rows misses over an interval
+  double min_ldv_coverage = 0.98;     // share of an interval the valid LDV samples must span for its LDV rows
   ImuSpec imu;                        // process noise and bias priors
   double prior_phi_mz_deg = 1.0, prior_dtheta_deg = 2.0, prior_scale = 0.01, prior_lever_arm_m = 0.5,
          prior_delay_s = 0.05;

@@ -18,6 +18,9 @@ class VerticalReference {
   std::size_t cursor_ = 0, cursor_a_ = 0, cursor_b_ = 0;
 };
 
+// Sets the INS's height and vertical velocity to the reference's at its current time.
+void follow_vertical_reference(Strapdown& ins, VerticalReference& reference);
+
 NavigatorFactory pure_ins_navigator();
 
 }  // namespace ldvrig::nav
