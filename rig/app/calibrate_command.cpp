@@ -67,7 +67,7 @@ nlohmann::json observability_warnings(const nav::CalibrationResult& r, const Cal
 
 nlohmann::json vec_json(const nav::Vec3& v, double scale) { return {v.x() * scale, v.y() * scale, v.z() * scale}; }
 
-void run_calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
+nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   const rig::DriveInfo info = rig::read_drive_info(a.drive);
   nav::NavRunOptions run;
   run.static_s = a.static_s.value_or(info.static_s);
@@ -131,9 +131,19 @@ void run_calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   fmt::print("\n  {} updates, {} DGPS fixes rejected; wrote {} and {}\n", r.updates, r.rejected_fixes, a.out.string(),
              csv.filename().string());
   for (const auto& w : warnings) fmt::print(stderr, "WARNING: {}\n", w.get<std::string>());
+  return j;
 }
 
 }  // namespace
+
+nlohmann::json run_calibration(const std::filesystem::path& drive, const std::filesystem::path& out,
+                               std::optional<double> static_s, const GlobalOptions& global) {
+  CalibrateArgs a;
+  a.drive = drive;
+  a.out = out;
+  a.static_s = static_s;
+  return calibrate(a, global);
+}
 
 void add_calibrate_command(CLI::App& app, const GlobalOptions& global) {
   auto a = std::make_shared<CalibrateArgs>();
@@ -151,7 +161,7 @@ void add_calibrate_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--gate-sigma", a->filter.gate_sigma, "Innovation gate, as a normal sigma turned into a chi-square quantile")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--warn-phi-mz-deg", a->warn_phi_mz_deg, "Warn that phi_mz is not calibrated above this sigma")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--warn-dtheta-deg", a->warn_dtheta_deg, "Warn that dtheta1 or dtheta2 is not calibrated above this sigma")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->callback([a, &global] { run_calibrate(*a, global); });
+  cmd->callback([a, &global] { calibrate(*a, global); });
 }
 
 }  // namespace ldvrig::app

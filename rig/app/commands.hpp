@@ -33,6 +33,11 @@ nlohmann::json run_sim_drive(const nav::ScenarioConfig& config, const std::files
 // Pure INS over a drive; writes out (JSON) and its error series; returns the JSON.
 nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem::path& out,
                        std::optional<double> static_s, const GlobalOptions& global);
+// The Kalman calibration over a drive; writes out (calib.json) and its convergence series, prints
+// its warnings; returns the JSON.
+nlohmann::json run_calibration(const std::filesystem::path& drive, const std::filesystem::path& out,
+                               std::optional<double> static_s, const GlobalOptions& global);
+
 // Dead reckoning with the design values (no calib) or the parameters of a calib.json.
 nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<std::filesystem::path>& calib,
                       const std::filesystem::path& out, std::optional<double> static_s, const GlobalOptions& global);

@@ -26,8 +26,12 @@ void run_paper(const PaperArgs& a, const GlobalOptions& global) {
   const nlohmann::json ins = run_ins(drive, a.out / "ins.json", std::nullopt, global);
   const nlohmann::json dr_design = run_dr(drive, std::nullopt, a.out / "dr_design.json", std::nullopt, global);
   const std::filesystem::path calib_true = a.out / "calib_true.json";
-  rig::write_json_file(calib_true, rig::calibration_json(c.ldv.truth));
+  const nlohmann::json calibration_truth = rig::calibration_json(c.ldv.truth);
+  rig::write_json_file(calib_true, calibration_truth);
   const nlohmann::json dr_true = run_dr(drive, calib_true, a.out / "dr_true.json", std::nullopt, global);
+  const std::filesystem::path calib = a.out / "calib.json";
+  const nlohmann::json cal = run_calibration(drive, calib, std::nullopt, global);
+  const nlohmann::json dr_cal = run_dr(drive, calib, a.out / "dr_calibrated.json", std::nullopt, global);
 
   std::optional<nlohmann::json> floor_ins, floor_dr;
   if (a.floor) {
@@ -56,9 +60,16 @@ void run_paper(const PaperArgs& a, const GlobalOptions& global) {
   row("pure INS, horizontal (Fig. 5)", num(ins, "max_horizontal_error_m"), num(ins, "max_horizontal_error_truth_m"), "1020");
   row("DR, design values, horizontal (Fig. 7a)", num(dr_design, "max_horizontal_error_m"), num(dr_design, "max_horizontal_error_truth_m"), "236");
   row("DR, design values, altitude (Fig. 7b)", num(dr_design, "max_altitude_error_m"), num(dr_design, "max_altitude_error_truth_m"), "559");
-  row("DR, true parameters, horizontal (Fig. 10a)", num(dr_true, "max_horizontal_error_m"), num(dr_true, "max_horizontal_error_truth_m"), "5.5");
-  row("DR, true parameters, altitude (Fig. 10b)", num(dr_true, "max_altitude_error_m"), num(dr_true, "max_altitude_error_truth_m"), "0.36");
-  fmt::print("(the paper's Fig. 10 used its calibrated parameters; 'true parameters' is the floor that calibration can reach)\n");
+  row("DR, calibrated, horizontal (Fig. 10a)", num(dr_cal, "max_horizontal_error_m"), num(dr_cal, "max_horizontal_error_truth_m"), "5.5");
+  row("DR, calibrated, altitude (Fig. 10b)", num(dr_cal, "max_altitude_error_m"), num(dr_cal, "max_altitude_error_truth_m"), "0.36");
+  row("DR, true parameters, horizontal (floor)", num(dr_true, "max_horizontal_error_m"), num(dr_true, "max_horizontal_error_truth_m"), "-");
+  row("DR, true parameters, altitude (floor)", num(dr_true, "max_altitude_error_m"), num(dr_true, "max_altitude_error_truth_m"), "-");
+  fmt::print("\n{:<12} {:>14} {:>14} {:>12}   (Fig. 8; the truth is the paper's result)\n", "calibration", "estimate [deg]", "error [deg]", "sigma [deg]");
+  for (const char* p : {"phi_mz", "dtheta1", "dtheta2"}) {
+    const std::string k = std::string(p) + "_deg";
+    const double est = num(cal, k.c_str()), truth = num(calibration_truth, k.c_str());
+    fmt::print("{:<12} {:>14.5f} {:>+14.5f} {:>12.5f}\n", p, est, est - truth, num(cal, ("sigma_" + k).c_str()));
+  }
   fmt::print("outputs in {}\n", a.out.string());
 }
 
@@ -69,8 +80,9 @@ void add_paper_command(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand(
       "paper",
       "Reproduce the paper's experiment on a simulated drive and print its figures: simulate the paper\n"
-      "scenario, then pure INS, DR with the design values and DR with the true LDV parameters.\n"
-      "Writes OUT/drive/, OUT/ins.json, OUT/dr_design.json, OUT/dr_true.json (each with _errors.csv).");
+      "scenario, then pure INS, DR with the design values, the Kalman calibration, DR with the calibrated\n"
+      "and with the true LDV parameters. Writes OUT/drive/, OUT/ins.json, OUT/dr_design.json, OUT/calib.json\n"
+      "(with _convergence.csv), OUT/dr_calibrated.json, OUT/dr_true.json (each DR and INS with _errors.csv).");
   cmd->add_option("--seed", a->seed, "Random seed")->capture_default_str();
   cmd->add_option("--out", a->out, "Output folder")->capture_default_str();
   cmd->add_flag("--floor", a->floor, "Also simulate the error-free drive and report the simulator's floor");
