@@ -143,11 +143,49 @@ class LdvCalibrationFilter final : public Navigator {
     maneuver_speed_ = speed;
   }
 
+  void finish() override {
+    if (!o_.smoother || corrections_.size() < 2) return;
+    // Back from the last update, whose smoothed error is zero in its own (corrected) frame.
+    VecX x = VecX::Zero(layout_.n);
+    MatX P = last_posterior_;
+    for (std::size_t k = gains_.size(); k-- > 0;) {
+      x = gains_[k] * (x + corrections_[k + 1]);
+      P = residuals_[k] + gains_[k] * P * gains_[k].transpose();
+    }
+    const LdvInstallation& first = assumed_at_update_.front();
+    LdvEstimate s;
+    s.ldv = first.errors;
+    s.ldv.phi_mz += x(layout_.phi_mz);
+    s.ldv.dtheta1 += x(layout_.dtheta);
+    s.ldv.dtheta2 += x(layout_.dtheta + 1);
+    if (layout_.scale >= 0) {
+      s.ldv.scale += x(layout_.scale);
+      s.sigma_scale = std::sqrt(P(layout_.scale, layout_.scale));
+    }
+    s.sigma_ldv = Vec3(std::sqrt(P(layout_.phi_mz, layout_.phi_mz)), std::sqrt(P(layout_.dtheta, layout_.dtheta)),
+                       std::sqrt(P(layout_.dtheta + 1, layout_.dtheta + 1)));
+    result_->smoothed = s;
+  }
+
+  // Before an accepted update: the backward gain from the previous update to this one.
+  void store_smoother_step(const MatX& prior) {
+    if (!o_.smoother) return;
+    if (!corrections_.empty()) {
+      MatX Phi = MatX::Identity(layout_.n, layout_.n);
+      Phi.topLeftCorner<kCount, kCount>() = transition_since_update_;
+      // A = P+ Phi' (P-)^-1, from the symmetric solve (P-) A' = Phi P+.
+      const MatX A = prior.ldlt().solve(Phi * last_posterior_).transpose();
+      gains_.push_back(A);
+      residuals_.push_back(last_posterior_ - A * prior * A.transpose());
+    }
+  }
+
   void propagate_covariance() {
     const double dt = cov_elapsed_;
     const Mat12 F = ins_error_dynamics(ins_.state(), cov_force_ / dt);
     const Mat12 Fdt = F * dt;
     const Mat12 Phi = Mat12::Identity() + Fdt + 0.5 * Fdt * Fdt;
+    if (o_.smoother) transition_since_update_ = Phi * transition_since_update_;
     const int m = layout_.n - kCount;
     const Mat12 Pii = P_.topLeftCorner<kCount, kCount>();
     P_.topLeftCorner<kCount, kCount>() =
@@ -255,12 +293,19 @@ class LdvCalibrationFilter final : public Navigator {
       record(epoch);
       return;
     }
+    store_smoother_step(P_);
     const MatX K = llt.solve(PHt.transpose()).transpose();
     const VecX x = K * z;
     const MatX IKH = MatX::Identity(layout_.n, layout_.n) - K * H;
     P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
     P_ = 0.5 * (P_ + P_.transpose());
     apply(x);
+    if (o_.smoother) {
+      corrections_.push_back(x);
+      assumed_at_update_.push_back(assumed_);
+      last_posterior_ = P_;
+      transition_since_update_.setIdentity();
+    }
     ++result_->updates;
     last_update_t_ = fix.t;
     open_window(fix);
@@ -325,6 +370,13 @@ class LdvCalibrationFilter final : public Navigator {
   MatX P_;
 
   double maneuver_t_ = 0.0, maneuver_yaw_ = 0.0, maneuver_speed_ = 0.0;
+
+  // The smoother's store, one entry per accepted update (gains_ and residuals_ one fewer).
+  std::vector<VecX> corrections_;
+  std::vector<LdvInstallation> assumed_at_update_;
+  std::vector<MatX> gains_, residuals_;
+  MatX last_posterior_;
+  Mat12 transition_since_update_ = Mat12::Identity();
   Vec3 cov_force_ = Vec3::Zero();
   double cov_elapsed_ = 0.0;
 

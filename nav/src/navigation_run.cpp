@@ -87,6 +87,7 @@ NavRunResult run_navigation(const std::filesystem::path& dir, const NavRunOption
     prev = cur;
     more = imu.next(s);
   }
+  nav->finish();
   if (progress) progress(1.0);
   result.duration_s = prev.t - t0;
   result.vs_dgps = {vs_dgps.max_horizontal_m(), vs_dgps.max_up_m(), vs_dgps.count()};

@@ -78,13 +78,26 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   const nav::NavRunResult nr = nav::run_navigation(a.drive, run, nav::ldv_calibration_navigator(a.drive, fo, result),
                                                    [&](double f) { bar.update(f); });
   bar.finish();
-  const nav::CalibrationResult& r = *result;
+  nav::CalibrationResult& r = *result;
 
-  nlohmann::json j = rig::calibration_json(r.ldv);
-  j["sigma_phi_mz_deg"] = r.sigma_ldv.x() / kDeg;
-  j["sigma_dtheta1_deg"] = r.sigma_ldv.y() / kDeg;
-  j["sigma_dtheta2_deg"] = r.sigma_ldv.z() / kDeg;
-  if (fo.estimate_scale) j["sigma_scale"] = r.sigma_scale;
+  // With the smoother the calibration is the smoothed estimate; the forward filter's is kept beside it.
+  const auto estimate_json = [&](const nav::LdvEstimate& e) {
+    nlohmann::json x = rig::calibration_json(e.ldv);
+    x["sigma_phi_mz_deg"] = e.sigma_ldv.x() / kDeg;
+    x["sigma_dtheta1_deg"] = e.sigma_ldv.y() / kDeg;
+    x["sigma_dtheta2_deg"] = e.sigma_ldv.z() / kDeg;
+    if (fo.estimate_scale) x["sigma_scale"] = e.sigma_scale;
+    return x;
+  };
+  const nav::LdvEstimate forward{r.ldv, r.sigma_ldv, r.sigma_scale};
+  nlohmann::json j = estimate_json(r.smoothed.value_or(forward));
+  j["estimator"] = r.smoothed ? "forward filter and backward RTS smoother" : "forward filter";
+  if (r.smoothed) {
+    j["forward_filter"] = estimate_json(forward);
+    r.ldv = r.smoothed->ldv;
+    r.sigma_ldv = r.smoothed->sigma_ldv;
+    r.sigma_scale = r.smoothed->sigma_scale;
+  }
   if (fo.estimate_lever_arm) {
     j["lever_arm_m"] = vec_json(r.lever_arm_b, 1.0);
     j["sigma_lever_arm_m"] = vec_json(r.sigma_lever_arm, 1.0);
@@ -102,7 +115,8 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   j["ldv_rows_skipped"] = r.ldv_rows_skipped;
   j["outage_restarts"] = r.outage_restarts;
   j["maneuvers"] = {{"turned_deg", r.turned_deg}, {"speed_changes_mps", r.speed_changes_mps}};
-  j["options"] = {{"estimate_scale", fo.estimate_scale},
+  j["options"] = {{"smoother", fo.smoother},
+                  {"estimate_scale", fo.estimate_scale},
                   {"estimate_lever_arm", fo.estimate_lever_arm},
                   {"estimate_delay", fo.estimate_delay},
                   {"update_interval_s", fo.update_interval_s},
@@ -155,6 +169,7 @@ void add_calibrate_command(CLI::App& app, const GlobalOptions& global) {
       "convergence series (paper Fig. 8) as <stem>_convergence.csv beside it; `ldvrig dr DIR --calib OUT` then\n"
       "gives the paper's Fig. 10.");
   add_drive_options(cmd, a->drive, a->out, a->static_s, "calib.json to write");
+  cmd->add_flag("--smoother,!--no-smoother", a->filter.smoother, "Backward Rauch-Tung-Striebel pass: the parameters as the whole drive sees them")->capture_default_str();
   cmd->add_flag("--scale,!--no-scale", a->filter.estimate_scale, "Estimate a common LDV scale factor")->capture_default_str();
   cmd->add_flag("--lever-arm,!--no-lever-arm", a->filter.estimate_lever_arm, "Estimate the IMU-to-LDV lever arm")->capture_default_str();
   cmd->add_flag("--delay,!--no-delay", a->filter.estimate_delay, "Estimate the LDV output delay")->capture_default_str();

@@ -93,3 +93,18 @@ TEST(LdvCalibration, ChiSquareQuantileIsClose) {
   EXPECT_NEAR(chi_square_quantile(7, 3.0902), 24.32, 0.3);  // p = 0.999
   EXPECT_NEAR(chi_square_quantile(2, 1.6449), 5.99, 0.15);  // p = 0.95
 }
+
+TEST(LdvCalibration, SmootherCarriesTheWholeDriveBackToTheFirstUpdate) {
+  // At the first update the filter knew little; smoothed back to it, the parameters are what the
+  // whole drive says. For random constants in a linear model that is the final filtered value.
+  CalibrationOptions opt;
+  opt.smoother = true;
+  const Outcome o = calibrate_short_drive([](ScenarioConfig&) {}, opt);
+  ASSERT_TRUE(o.result.smoothed.has_value());
+  const LdvErrors& first = o.result.series.front().ldv;
+  EXPECT_GT(std::abs(first.phi_mz - o.result.ldv.phi_mz), 0.05 * kDeg);
+  EXPECT_NEAR(o.result.smoothed->ldv.phi_mz, o.result.ldv.phi_mz, 1e-9);
+  EXPECT_NEAR(o.result.smoothed->ldv.dtheta1, o.result.ldv.dtheta1, 1e-9);
+  EXPECT_NEAR(o.result.smoothed->ldv.dtheta2, o.result.ldv.dtheta2, 1e-9);
+  EXPECT_NEAR(o.result.smoothed->sigma_ldv.x(), o.result.sigma_ldv.x(), 1e-3 * o.result.sigma_ldv.x());
+}

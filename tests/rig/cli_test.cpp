@@ -159,6 +159,11 @@ TEST_F(Cli, CalibrateWritesTheKeysAndTheConvergenceSeries) {
   EXPECT_NEAR(j["phi_mz_deg"].get<double>(), -0.28691, 3.0 * j["sigma_phi_mz_deg"].get<double>());
   EXPECT_NEAR(j["dtheta1_deg"].get<double>(), -1.21587, 3.0 * j["sigma_dtheta1_deg"].get<double>());
   EXPECT_THAT(slurp(scratch_.path() / "calib_convergence.csv"), ::testing::StartsWith("t,phi_mz_deg,dtheta1_deg,"));
+  // With the smoother the forward filter's estimate is kept beside the smoothed one.
+  const Result s = run_ldvrig("-q calibrate " + drive().string() + " --smoother --out " + (scratch_.path() / "s.json").string(),
+                              scratch_.path());
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_TRUE(json_at(scratch_.path() / "s.json").contains("forward_filter"));
   // And dr reads it.
   const Result dr = run_ldvrig("-q dr " + drive().string() + " --calib " + calib.string() + " --out " +
                                (scratch_.path() / "dr.json").string(), scratch_.path());

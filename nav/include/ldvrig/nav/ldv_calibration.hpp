@@ -19,12 +19,18 @@
 // second), as a real system would slave them to its height reference; the LDV's vertical row
 // compares its height change over the interval with the DGPS's.
 //
+// With the smoother, every accepted update stores its correction, the gain of the backward pass
+// A_k = P+_k Phi' (P-_{k+1})^-1 and P+_k - A_k P-_{k+1} A_k'; after the drive the
+// Rauch-Tung-Striebel recursion runs back to the first update (the corrections fed back by the
+// closed loop are added back in on the way), giving the parameters as the whole drive sees them.
+//
 // A fix whose normalized innovation squared fails the chi-square gate is rejected and counted;
 // the next interval then starts from the last accepted fix (up to max_interval_s). During an
 // outage the INS runs free and the covariance grows; the first fix after it restarts the
 // intervals with a position-only update. An interval with an LDV dropout in it is updated without
 // the LDV rows: an average over part of the interval would not cancel the road's jolts.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +40,7 @@
 namespace ldvrig::nav {
 
 struct CalibrationOptions {
+  bool smoother = false;              // backward Rauch-Tung-Striebel pass over the stored updates
   bool estimate_scale = false;
   bool estimate_lever_arm = false;
   bool estimate_delay = false;
@@ -60,9 +67,17 @@ struct CalibrationEpoch {
   bool accepted = true;
 };
 
+// The LDV parameters and their 1-sigma, as one estimator saw them.
+struct LdvEstimate {
+  LdvErrors ldv;
+  Vec3 sigma_ldv = Vec3::Zero();   // rad: phi_mz, dtheta1, dtheta2
+  double sigma_scale = 0.0;
+};
+
 struct CalibrationResult {
-  LdvErrors ldv;                   // phi_mz, dtheta1, dtheta2 (rad), scale
+  LdvErrors ldv;                   // phi_mz, dtheta1, dtheta2 (rad), scale: the forward filter's
   Vec3 sigma_ldv = Vec3::Zero();   // rad
+  std::optional<LdvEstimate> smoothed;  // with the smoother: at the first update, from the whole drive
   double sigma_scale = 0.0;
   Vec3 lever_arm_b = Vec3::Zero(), sigma_lever_arm = Vec3::Zero();
   double delay_s = 0.0, sigma_delay_s = 0.0;

@@ -52,6 +52,8 @@ class Navigator {
   virtual ~Navigator() = default;
   virtual void update(const ImuSample& s) = 0;
   virtual const NavState& state() const = 0;
+  // After the last sample (a smoother's backward pass).
+  virtual void finish() {}
 };
 
 using NavigatorFactory = std::function<std::unique_ptr<Navigator>(const AlignmentResult&, const DriveReferences&)>;
