@@ -36,6 +36,7 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBMODBUS REQUIRED IMPORTED_TARGET libmodbus)
+find_package(Threads REQUIRED)
 
 include(cmake/version.cmake)
 

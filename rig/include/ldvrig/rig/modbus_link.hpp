@@ -1,0 +1,69 @@
+#pragma once
+// One Modbus link (TCP or RTU) over libmodbus, as the bench's drivers use it: timeouts from the
+// configuration, bounded retries and reconnects of its own (libmodbus's LINK error recovery can
+// hang for seconds, so it is off), and errors that name the device, the function, the registers
+// and the Modbus exception. A link is not thread-safe: one per thread, like its context.
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+typedef struct _modbus modbus_t;
+
+namespace ldvrig::rig {
+
+struct LinkConfig {
+  enum class Transport { kTcp, kRtu };
+  std::string device_name = "device";
+  Transport transport = Transport::kTcp;
+  std::string host = "127.0.0.1";
+  int port = 502;
+  std::string serial_port;  // RTU: e.g. /dev/ttyUSB0
+  int baud = 115200;
+  char parity = 'N';
+  int data_bits = 8;
+  int stop_bits = 1;
+  int unit_id = 1;
+  double response_timeout_s = 0.2;
+  double byte_timeout_s = 0.05;
+  int retries = 2;  // further attempts after a timeout or a lost connection
+};
+
+class ModbusError : public std::runtime_error {
+ public:
+  ModbusError(const std::string& what, int exception_code) : std::runtime_error(what), exception_code_(exception_code) {}
+  // The Modbus exception code of the reply (1 illegal function, 2 illegal data address, ...),
+  // or 0 where the device did not answer.
+  int exception_code() const { return exception_code_; }
+
+ private:
+  int exception_code_;
+};
+
+class ModbusLink {
+ public:
+  explicit ModbusLink(LinkConfig config);
+  ~ModbusLink();
+  ModbusLink(const ModbusLink&) = delete;
+  ModbusLink& operator=(const ModbusLink&) = delete;
+
+  // Holding registers at PDU addresses (function 03 and 16).
+  std::vector<std::uint16_t> read(int address, int count);
+  void write(int address, std::span<const std::uint16_t> words);
+
+  const LinkConfig& config() const { return config_; }
+  // "sim-stage (tcp 127.0.0.1:1502, unit 1)"
+  std::string describe() const;
+
+ private:
+  void connect();
+  void disconnect();
+  template <class Op>
+  void attempt(const std::string& what, Op&& op);
+
+  LinkConfig config_;
+  modbus_t* ctx_ = nullptr;
+};
+
+}  // namespace ldvrig::rig

@@ -1,0 +1,99 @@
+#include "ldvrig/rig/modbus_link.hpp"
+
+#include <modbus/modbus.h>
+
+#include <cerrno>
+#include <cmath>
+
+namespace ldvrig::rig {
+
+namespace {
+
+void set_timeout(modbus_t* ctx, double seconds, int (*setter)(modbus_t*, uint32_t, uint32_t)) {
+  const double whole = std::floor(seconds);
+  setter(ctx, static_cast<uint32_t>(whole), static_cast<uint32_t>(std::lround((seconds - whole) * 1e6)));
+}
+
+bool is_exception_reply(int err) { return err > MODBUS_ENOBASE && err < MODBUS_ENOBASE + 12; }
+
+std::string registers(int address, int count) {
+  return count == 1 ? "register " + std::to_string(address)
+                    : "registers " + std::to_string(address) + ".." + std::to_string(address + count - 1);
+}
+
+}  // namespace
+
+ModbusLink::ModbusLink(LinkConfig config) : config_(std::move(config)) {}
+
+ModbusLink::~ModbusLink() { disconnect(); }
+
+std::string ModbusLink::describe() const {
+  const std::string where = config_.transport == LinkConfig::Transport::kTcp
+                                ? "tcp " + config_.host + ":" + std::to_string(config_.port)
+                                : "rtu " + config_.serial_port + " " + std::to_string(config_.baud) + " " + config_.parity;
+  return config_.device_name + " (" + where + ", unit " + std::to_string(config_.unit_id) + ")";
+}
+
+void ModbusLink::connect() {
+  if (ctx_ != nullptr) return;
+  ctx_ = config_.transport == LinkConfig::Transport::kTcp
+             ? modbus_new_tcp(config_.host.c_str(), config_.port)
+             : modbus_new_rtu(config_.serial_port.c_str(), config_.baud, config_.parity, config_.data_bits, config_.stop_bits);
+  if (ctx_ == nullptr) throw ModbusError(describe() + ": cannot create a Modbus context: " + modbus_strerror(errno), 0);
+  modbus_set_error_recovery(ctx_, MODBUS_ERROR_RECOVERY_NONE);
+  modbus_set_slave(ctx_, config_.unit_id);
+  set_timeout(ctx_, config_.response_timeout_s, &modbus_set_response_timeout);
+  set_timeout(ctx_, config_.byte_timeout_s, &modbus_set_byte_timeout);
+  if (modbus_connect(ctx_) == -1) {
+    const int err = errno;
+    disconnect();
+    errno = err;
+    throw ModbusError(describe() + ": cannot connect: " + modbus_strerror(err), 0);
+  }
+}
+
+void ModbusLink::disconnect() {
+  if (ctx_ == nullptr) return;
+  modbus_close(ctx_);
+  modbus_free(ctx_);
+  ctx_ = nullptr;
+}
+
+template <class Op>
+void ModbusLink::attempt(const std::string& what, Op&& op) {
+  std::string last;
+  for (int i = 0; i <= config_.retries; ++i) {
+    try {
+      connect();
+    } catch (const ModbusError& e) {
+      last = e.what();
+      continue;
+    }
+    if (op(ctx_) != -1) return;
+    const int err = errno;
+    if (is_exception_reply(err))
+      throw ModbusError(describe() + ": " + what + ": Modbus exception " + std::to_string(err - MODBUS_ENOBASE) + " (" +
+                            modbus_strerror(err) + ")",
+                        err - MODBUS_ENOBASE);
+    last = modbus_strerror(err);
+    disconnect();  // a timeout may leave a late reply in the pipe: start clean
+  }
+  throw ModbusError(describe() + ": " + what + ": no reply after " + std::to_string(config_.retries + 1) +
+                        " attempts (" + last + ")",
+                    0);
+}
+
+std::vector<std::uint16_t> ModbusLink::read(int address, int count) {
+  std::vector<std::uint16_t> out(static_cast<std::size_t>(count));
+  attempt("read holding " + registers(address, count),
+          [&](modbus_t* ctx) { return modbus_read_registers(ctx, address, count, out.data()) == count ? 0 : -1; });
+  return out;
+}
+
+void ModbusLink::write(int address, std::span<const std::uint16_t> words) {
+  const int n = static_cast<int>(words.size());
+  attempt("write holding " + registers(address, n),
+          [&](modbus_t* ctx) { return modbus_write_registers(ctx, address, n, words.data()) == n ? 0 : -1; });
+}
+
+}  // namespace ldvrig::rig

@@ -1,0 +1,123 @@
+// The Modbus link against a real Modbus TCP server on loopback, and the server against an
+// independent client (Debian's mbpoll).
+#include "ldvrig/rig/modbus_link.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <memory>
+
+#include "ldvrig/fixtures/modbus_tcp_server.hpp"
+#include "ldvrig/rig/register_codec.hpp"
+
+using namespace ldvrig::rig;
+using ldvrig::fixtures::ModbusTcpServer;
+using ::testing::HasSubstr;
+
+namespace {
+
+LinkConfig link_to(const ModbusTcpServer& s) {
+  LinkConfig c;
+  c.device_name = "sim-stage";
+  c.port = s.port();
+  c.response_timeout_s = 0.1;
+  c.retries = 1;
+  return c;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ModbusError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// Runs a command and returns what it printed.
+std::string output_of(const std::string& cmd) {
+  std::string out;
+  std::unique_ptr<FILE, int (*)(FILE*)> p(popen((cmd + " 2>&1").c_str(), "r"), &pclose);
+  std::array<char, 512> buf{};
+  while (p && fgets(buf.data(), buf.size(), p.get()) != nullptr) out += buf.data();
+  return out;
+}
+
+}  // namespace
+
+TEST(ModbusLink, WritesAndReadsRegistersOverTcp) {
+  ModbusTcpServer server;
+  ModbusLink link(link_to(server));
+  const std::vector<std::uint16_t> words{0x1234, 0xABCD, 7};
+  link.write(100, words);
+  EXPECT_EQ(server.get(100, 3), words);
+  server.set(200, std::vector<std::uint16_t>{42, 43});
+  EXPECT_EQ(link.read(200, 2), (std::vector<std::uint16_t>{42, 43}));
+}
+
+TEST(ModbusLink, CarriesMapQuantitiesInBothWordOrders) {
+  ModbusTcpServer server;
+  ModbusLink link(link_to(server));
+  for (WordOrder order : {WordOrder::kHighFirst, WordOrder::kLowFirst}) {
+    Quantity q{"tilt_target", 100, RegisterType::kI32, order, 1e-4, 0.0, true};
+    link.write(q.address, encode(q, -12.3456));
+    EXPECT_NEAR(decode(q, link.read(q.address, 2).data()), -12.3456, 1e-9);
+    const std::vector<std::uint16_t> raw = server.get(100, 2);  // -123456 = 0xFFFE1DC0
+    EXPECT_EQ(raw[order == WordOrder::kHighFirst ? 0 : 1], 0xFFFE);
+    EXPECT_EQ(raw[order == WordOrder::kHighFirst ? 1 : 0], 0x1DC0);
+  }
+}
+
+TEST(ModbusLink, ExceptionRepliesNameDeviceFunctionRegistersAndCodeWithoutRetrying) {
+  ModbusTcpServer server;
+  server.reply_exception(100, 101, 2);
+  ModbusLink link(link_to(server));
+  const std::string e = error_of([&] { link.read(100, 2); });
+  EXPECT_THAT(e, HasSubstr("sim-stage (tcp 127.0.0.1:" + std::to_string(server.port()) + ", unit 1)"));
+  EXPECT_THAT(e, HasSubstr("read holding registers 100..101: Modbus exception 2"));
+  EXPECT_EQ(server.requests(), 1u);
+}
+
+TEST(ModbusLink, ReplyPastTheTimeoutIsRetriedThenReported) {
+  ModbusTcpServer server;
+  server.delay_replies(0.3);
+  ModbusLink link(link_to(server));  // 0.1 s timeout, one retry
+  const std::string e = error_of([&] { link.read(10, 1); });
+  EXPECT_THAT(e, HasSubstr("read holding register 10: no reply after 2 attempts"));
+}
+
+TEST(ModbusLink, ReconnectsAfterTheServerDropsTheConnection) {
+  ModbusTcpServer server;
+  ModbusLink link(link_to(server));
+  link.write(5, std::vector<std::uint16_t>{9});
+  server.drop_connections();
+  EXPECT_EQ(link.read(5, 1), std::vector<std::uint16_t>{9});
+}
+
+TEST(ModbusLink, NoServerIsAClearError) {
+  int port = 0;
+  {
+    ModbusTcpServer gone;
+    port = gone.port();
+  }
+  LinkConfig c;
+  c.device_name = "belt";
+  c.port = port;
+  c.retries = 0;
+  ModbusLink link(c);
+  EXPECT_THAT(error_of([&] { link.read(0, 1); }), HasSubstr("belt (tcp 127.0.0.1:" + std::to_string(port) + ", unit 1)"));
+}
+
+TEST(ModbusTcpServer, AnIndependentClientSeesTheSameRegisters) {
+  ModbusTcpServer server;
+  server.set(100, std::vector<std::uint16_t>{1234, 65535});
+  const std::string base = "mbpoll -m tcp -a 1 -t 4 -0 -1 -p " + std::to_string(server.port()) + " ";
+  // -0: PDU addresses, as the map documents; -t 4: holding registers, 16-bit.
+  const std::string read = output_of(base + "-r 100 -c 2 127.0.0.1");
+  EXPECT_THAT(read, HasSubstr("[100]: \t1234"));
+  EXPECT_THAT(read, HasSubstr("[101]: \t65535"));
+  output_of("mbpoll -m tcp -a 1 -t 4 -0 -p " + std::to_string(server.port()) + " -r 104 127.0.0.1 555");
+  EXPECT_EQ(server.get(104, 1), std::vector<std::uint16_t>{555});
+}
