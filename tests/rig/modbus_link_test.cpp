@@ -9,16 +9,18 @@
 #include <cstdio>
 #include <memory>
 
-#include "ldvrig/fixtures/modbus_tcp_server.hpp"
+#include "ldvrig/fixtures/modbus_server.hpp"
+#include "../nav/test_util.hpp"
 #include "ldvrig/rig/register_codec.hpp"
+#include "pty_pair.hpp"
 
 using namespace ldvrig::rig;
-using ldvrig::fixtures::ModbusTcpServer;
+using ldvrig::fixtures::ModbusServer;
 using ::testing::HasSubstr;
 
 namespace {
 
-LinkConfig link_to(const ModbusTcpServer& s) {
+LinkConfig link_to(const ModbusServer& s) {
   LinkConfig c;
   c.device_name = "sim-stage";
   c.port = s.port();
@@ -48,7 +50,8 @@ std::string output_of(const std::string& cmd) {
 }  // namespace
 
 TEST(ModbusLink, WritesAndReadsRegistersOverTcp) {
-  ModbusTcpServer server;
+  const auto server_ptr = ModbusServer::tcp();
+  ModbusServer& server = *server_ptr;
   ModbusLink link(link_to(server));
   const std::vector<std::uint16_t> words{0x1234, 0xABCD, 7};
   link.write(100, words);
@@ -58,7 +61,8 @@ TEST(ModbusLink, WritesAndReadsRegistersOverTcp) {
 }
 
 TEST(ModbusLink, CarriesMapQuantitiesInBothWordOrders) {
-  ModbusTcpServer server;
+  const auto server_ptr = ModbusServer::tcp();
+  ModbusServer& server = *server_ptr;
   ModbusLink link(link_to(server));
   for (WordOrder order : {WordOrder::kHighFirst, WordOrder::kLowFirst}) {
     Quantity q{"tilt_target", 100, RegisterType::kI32, order, 1e-4, 0.0, true};
@@ -71,7 +75,8 @@ TEST(ModbusLink, CarriesMapQuantitiesInBothWordOrders) {
 }
 
 TEST(ModbusLink, ExceptionRepliesNameDeviceFunctionRegistersAndCodeWithoutRetrying) {
-  ModbusTcpServer server;
+  const auto server_ptr = ModbusServer::tcp();
+  ModbusServer& server = *server_ptr;
   server.reply_exception(100, 101, 2);
   ModbusLink link(link_to(server));
   const std::string e = error_of([&] { link.read(100, 2); });
@@ -81,7 +86,8 @@ TEST(ModbusLink, ExceptionRepliesNameDeviceFunctionRegistersAndCodeWithoutRetryi
 }
 
 TEST(ModbusLink, ReplyPastTheTimeoutIsRetriedThenReported) {
-  ModbusTcpServer server;
+  const auto server_ptr = ModbusServer::tcp();
+  ModbusServer& server = *server_ptr;
   server.delay_replies(0.3);
   ModbusLink link(link_to(server));  // 0.1 s timeout, one retry
   const std::string e = error_of([&] { link.read(10, 1); });
@@ -89,7 +95,8 @@ TEST(ModbusLink, ReplyPastTheTimeoutIsRetriedThenReported) {
 }
 
 TEST(ModbusLink, ReconnectsAfterTheServerDropsTheConnection) {
-  ModbusTcpServer server;
+  const auto server_ptr = ModbusServer::tcp();
+  ModbusServer& server = *server_ptr;
   ModbusLink link(link_to(server));
   link.write(5, std::vector<std::uint16_t>{9});
   server.drop_connections();
@@ -99,8 +106,7 @@ TEST(ModbusLink, ReconnectsAfterTheServerDropsTheConnection) {
 TEST(ModbusLink, NoServerIsAClearError) {
   int port = 0;
   {
-    ModbusTcpServer gone;
-    port = gone.port();
+    port = ModbusServer::tcp()->port();
   }
   LinkConfig c;
   c.device_name = "belt";
@@ -110,8 +116,9 @@ TEST(ModbusLink, NoServerIsAClearError) {
   EXPECT_THAT(error_of([&] { link.read(0, 1); }), HasSubstr("belt (tcp 127.0.0.1:" + std::to_string(port) + ", unit 1)"));
 }
 
-TEST(ModbusTcpServer, AnIndependentClientSeesTheSameRegisters) {
-  ModbusTcpServer server;
+TEST(ModbusServer, AnIndependentClientSeesTheSameRegisters) {
+  const auto server_ptr = ModbusServer::tcp();
+  ModbusServer& server = *server_ptr;
   server.set(100, std::vector<std::uint16_t>{1234, 65535});
   const std::string base = "mbpoll -m tcp -a 1 -t 4 -0 -1 -p " + std::to_string(server.port()) + " ";
   // -0: PDU addresses, as the map documents; -t 4: holding registers, 16-bit.
@@ -120,4 +127,42 @@ TEST(ModbusTcpServer, AnIndependentClientSeesTheSameRegisters) {
   EXPECT_THAT(read, HasSubstr("[101]: \t65535"));
   output_of("mbpoll -m tcp -a 1 -t 4 -0 -p " + std::to_string(server.port()) + " -r 104 127.0.0.1 555");
   EXPECT_EQ(server.get(104, 1), std::vector<std::uint16_t>{555});
+}
+
+namespace {
+LinkConfig rtu_link_to(const ldvrig::test::PtyPair& pty, int unit) {
+  LinkConfig c;
+  c.device_name = "sim-belt";
+  c.transport = LinkConfig::Transport::kRtu;
+  c.serial_port = pty.b().string();
+  c.baud = 115200;
+  c.unit_id = unit;
+  c.response_timeout_s = 0.2;
+  c.retries = 1;
+  return c;
+}
+}  // namespace
+
+TEST(ModbusLink, WritesAndReadsRegistersOverRtuOnAPtyPair) {
+  ldvrig::test::TempDir dir;
+  const ldvrig::test::PtyPair pty(dir.path());
+  const auto server = ModbusServer::rtu(pty.a().string(), 115200, 3);
+  ModbusLink link(rtu_link_to(pty, 3));
+  for (WordOrder order : {WordOrder::kHighFirst, WordOrder::kLowFirst}) {
+    Quantity q{"belt_speed", 20, RegisterType::kF32, order, 1.0, 0.0, true};
+    link.write(q.address, encode(q, -1.25));
+    EXPECT_FLOAT_EQ(static_cast<float>(decode(q, link.read(q.address, 2).data())), -1.25f);
+  }
+  EXPECT_THAT(link.describe(), HasSubstr("sim-belt (rtu " + pty.b().string() + " 115200 N, unit 3)"));
+}
+
+TEST(ModbusLink, RtuExceptionAndSilenceOfAnotherUnit) {
+  ldvrig::test::TempDir dir;
+  const ldvrig::test::PtyPair pty(dir.path());
+  const auto server = ModbusServer::rtu(pty.a().string(), 115200, 3);
+  server->reply_exception(0, 9, 3);
+  ModbusLink link(rtu_link_to(pty, 3));
+  EXPECT_THAT(error_of([&] { link.read(5, 1); }), HasSubstr("Modbus exception 3"));
+  ModbusLink other(rtu_link_to(pty, 4));  // nobody answers unit 4
+  EXPECT_THAT(error_of([&] { other.read(50, 1); }), HasSubstr("no reply after 2 attempts"));
 }
