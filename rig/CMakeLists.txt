@@ -1,15 +1,21 @@
-# rig: the bench (later issues) and the ldvrig command.
+# rig: the bench and the ldvrig command.
+
+# Register maps and their codec: the contract of the bench's Modbus devices, shared with the
+# simulated devices of fixtures/ (as firmware_iface's frame codec is shared with the emulated LDV).
+add_library(ldvrig_registers src/register_codec.cpp src/register_map.cpp)
+target_include_directories(ldvrig_registers PUBLIC include)
+target_link_libraries(ldvrig_registers PRIVATE tomlplusplus::tomlplusplus)
+
 add_library(ldvrig_rig
   src/drive_metadata.cpp
   src/json_file.cpp
   src/modbus_link.cpp
   src/nav_outputs.cpp
   src/progress_bar.cpp
-  src/register_codec.cpp
-  src/register_map.cpp
+  src/stage.cpp
 )
 target_include_directories(ldvrig_rig PUBLIC include ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(ldvrig_rig PUBLIC ldvrig_nav nlohmann_json::nlohmann_json fmt::fmt PRIVATE tomlplusplus::tomlplusplus PkgConfig::LIBMODBUS)
+target_link_libraries(ldvrig_rig PUBLIC ldvrig_nav ldvrig_registers nlohmann_json::nlohmann_json fmt::fmt PRIVATE PkgConfig::LIBMODBUS)
 
 add_executable(ldvrig
   app/calibrate_command.cpp

@@ -1,0 +1,63 @@
+#pragma once
+// The tilt/rotation stage over Modbus, through its register map: enable, home, absolute moves
+// with speed and acceleration, stop, status, encoder truth, and waiting until an axis has
+// settled (from the encoder readback, bounded). Every command is checked against the soft
+// limits before anything is sent.
+#include <chrono>
+#include <string>
+
+#include "ldvrig/rig/modbus_link.hpp"
+#include "ldvrig/rig/register_map.hpp"
+
+namespace ldvrig::rig {
+
+// A command the soft limits refuse; nothing was sent.
+class LimitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct AxisLimits {
+  double min_rad = -0.35, max_rad = 0.35;
+  double max_speed_rad_s = 0.35, max_accel_rad_s2 = 1.0;
+  std::string source = "default limits";  // where they came from, for the error message
+};
+
+enum class StageAxis { kTilt, kRotation };
+const char* axis_name(StageAxis a);
+
+struct AxisStatus {
+  double position_rad = 0.0;  // encoder
+  double velocity_rad_s = 0.0;
+  bool enabled = false, homed = false, moving = false, in_position = false, fault = false;
+  int fault_code = 0;
+};
+
+class Stage {
+ public:
+  Stage(ModbusLink& link, const RegisterMap& map, AxisLimits tilt, AxisLimits rotation);
+
+  AxisStatus status(StageAxis a);
+  void enable(StageAxis a);
+  void home(StageAxis a);
+  // Absolute move; throws LimitError (before sending anything) outside the soft limits.
+  void move_to(StageAxis a, double position_rad, double speed_rad_s, double accel_rad_s2);
+  void stop(StageAxis a);
+  // Waits until the encoder stays within tolerance of target for settle_window; returns how long
+  // it took from the call, or throws naming the axis, where it is and the timeout.
+  std::chrono::duration<double> wait_settled(StageAxis a, double target_rad, double tolerance_rad,
+                                             std::chrono::duration<double> settle_window,
+                                             std::chrono::duration<double> timeout);
+
+ private:
+  void pulse(StageAxis a, const char* bit);
+  double read(const std::string& quantity);
+  void write(const std::string& quantity, double value);
+  const AxisLimits& limits(StageAxis a) const { return a == StageAxis::kTilt ? tilt_ : rotation_; }
+
+  ModbusLink& link_;
+  const RegisterMap& map_;
+  AxisLimits tilt_, rotation_;
+};
+
+}  // namespace ldvrig::rig

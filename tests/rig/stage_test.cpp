@@ -1,0 +1,72 @@
+// The stage driver against the simulated stage, over Modbus TCP on loopback.
+#include "ldvrig/rig/stage.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "ldvrig/fixtures/sim_stage.hpp"
+
+using namespace ldvrig::rig;
+using namespace std::chrono_literals;
+using ldvrig::fixtures::ModbusServer;
+using ldvrig::fixtures::SimStage;
+using ::testing::HasSubstr;
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+const std::filesystem::path kMap = std::filesystem::path(LDVRIG_FIXTURE_MAPS_DIR) / "sim-stage.toml";
+
+struct Bench {
+  SimStage sim{kMap, ModbusServer::tcp()};
+  RegisterMap map = RegisterMap::load(kMap);
+  ModbusLink link{[this] {
+    LinkConfig c;
+    c.device_name = "sim-stage";
+    c.port = sim.server().port();
+    return c;
+  }()};
+  AxisLimits limits{-20 * kDeg, 20 * kDeg, 30 * kDeg, 100 * kDeg, "station.toml: limits.tilt"};
+  Stage stage{link, map, limits, limits};
+};
+}  // namespace
+
+TEST(Stage, HomesThenMovesAndSettlesOnTheEncoder) {
+  Bench b;
+  b.stage.enable(StageAxis::kTilt);
+  b.stage.home(StageAxis::kTilt);
+  b.stage.wait_settled(StageAxis::kTilt, 0.0, 0.001 * kDeg, 50ms, 5s);
+  ASSERT_TRUE(b.stage.status(StageAxis::kTilt).homed);
+  b.stage.move_to(StageAxis::kTilt, 10 * kDeg, 30 * kDeg, 100 * kDeg);
+  const auto took = b.stage.wait_settled(StageAxis::kTilt, 10 * kDeg, 0.001 * kDeg, 100ms, 5s);
+  const AxisStatus s = b.stage.status(StageAxis::kTilt);
+  EXPECT_NEAR(s.position_rad, 10 * kDeg, 0.001 * kDeg);
+  EXPECT_NEAR(b.sim.true_position("tilt"), 10 * kDeg, 0.001 * kDeg);
+  EXPECT_FALSE(s.moving);
+  EXPECT_TRUE(s.in_position);
+  // A trapezoid of 10 deg at 30 deg/s and 100 deg/s^2 takes 0.63 s, and the wobble must die out.
+  EXPECT_GT(took.count(), 0.6);
+}
+
+TEST(Stage, SoftLimitsRefuseWithoutSendingAnything) {
+  Bench b;
+  const std::uint64_t before = b.sim.server().requests();
+  try {
+    b.stage.move_to(StageAxis::kTilt, 25 * kDeg, 10 * kDeg, 50 * kDeg);
+    FAIL() << "no LimitError";
+  } catch (const LimitError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("tilt target 25.0000 deg is outside the soft limits [-20.0000, 20.0000] deg"));
+    EXPECT_THAT(e.what(), HasSubstr("station.toml: limits.tilt"));
+  }
+  EXPECT_THROW(b.stage.move_to(StageAxis::kRotation, 5 * kDeg, 45 * kDeg, 50 * kDeg), LimitError);
+  EXPECT_EQ(b.sim.server().requests(), before);
+}
+
+TEST(Stage, AMoveBeforeHomingDoesNotMove) {
+  Bench b;
+  b.stage.enable(StageAxis::kRotation);
+  b.stage.move_to(StageAxis::kRotation, 5 * kDeg, 10 * kDeg, 50 * kDeg);
+  EXPECT_THROW(b.stage.wait_settled(StageAxis::kRotation, 5 * kDeg, 0.001 * kDeg, 50ms, 300ms), std::runtime_error);
+  EXPECT_FALSE(b.stage.status(StageAxis::kRotation).homed);
+}
