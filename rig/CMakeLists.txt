@@ -8,7 +8,9 @@ target_link_libraries(ldvrig_registers PRIVATE tomlplusplus::tomlplusplus)
 
 add_library(ldvrig_rig
   src/drive_metadata.cpp
+  src/belt.cpp
   src/json_file.cpp
+  src/mapped_device.cpp
   src/modbus_link.cpp
   src/nav_outputs.cpp
   src/progress_bar.cpp

@@ -6,8 +6,7 @@
 #include <chrono>
 #include <string>
 
-#include "ldvrig/rig/modbus_link.hpp"
-#include "ldvrig/rig/register_map.hpp"
+#include "ldvrig/rig/mapped_device.hpp"
 
 namespace ldvrig::rig {
 
@@ -50,13 +49,9 @@ class Stage {
                                              std::chrono::duration<double> timeout);
 
  private:
-  void pulse(StageAxis a, const char* bit);
-  double read(const std::string& quantity);
-  void write(const std::string& quantity, double value);
   const AxisLimits& limits(StageAxis a) const { return a == StageAxis::kTilt ? tilt_ : rotation_; }
 
-  ModbusLink& link_;
-  const RegisterMap& map_;
+  MappedDevice device_;
   AxisLimits tilt_, rotation_;
 };
 

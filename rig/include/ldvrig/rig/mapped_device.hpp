@@ -1,0 +1,37 @@
+#pragma once
+// A Modbus device seen through its register map: quantities read and written in SI units, control
+// bits pulsed, status bits tested; and the bounded wait until a readback holds steady at a value.
+// The stage and belt drivers are built on it.
+#include <chrono>
+#include <functional>
+#include <string>
+
+#include "ldvrig/rig/modbus_link.hpp"
+#include "ldvrig/rig/register_map.hpp"
+
+namespace ldvrig::rig {
+
+class MappedDevice {
+ public:
+  MappedDevice(ModbusLink& link, const RegisterMap& map) : link_(link), map_(map) {}
+
+  double read(const std::string& quantity);
+  void write(const std::string& quantity, double value);  // throws MapError if read-only
+  // Sets one bit of a control register, then clears it (devices act on the rising bit).
+  void pulse(const std::string& control, const std::string& bit);
+  bool bit(const std::string& status, unsigned word, const std::string& bit) const;
+  const RegisterMap& map() const { return map_; }
+
+ private:
+  ModbusLink& link_;
+  const RegisterMap& map_;
+};
+
+// Polls sample() until it stays within tolerance of target for window; returns how long it took
+// to get there, or throws std::runtime_error "<what> did not settle at ...: it reads ...".
+std::chrono::duration<double> wait_until_steady(const std::function<double()>& sample, double target, double tolerance,
+                                                std::chrono::duration<double> window,
+                                                std::chrono::duration<double> timeout, const std::string& what,
+                                                const std::function<std::string(double)>& show);
+
+}  // namespace ldvrig::rig
