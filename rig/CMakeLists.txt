@@ -15,9 +15,10 @@ add_library(ldvrig_rig
   src/nav_outputs.cpp
   src/progress_bar.cpp
   src/stage.cpp
+  src/station_config.cpp
 )
 target_include_directories(ldvrig_rig PUBLIC include ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(ldvrig_rig PUBLIC ldvrig_nav ldvrig_registers nlohmann_json::nlohmann_json fmt::fmt PRIVATE PkgConfig::LIBMODBUS)
+target_link_libraries(ldvrig_rig PUBLIC ldvrig_nav ldvrig_registers nlohmann_json::nlohmann_json fmt::fmt PRIVATE PkgConfig::LIBMODBUS tomlplusplus::tomlplusplus)
 
 add_executable(ldvrig
   app/calibrate_command.cpp

@@ -16,7 +16,7 @@ double MappedDevice::read(const std::string& name) {
 
 void MappedDevice::write(const std::string& name, double value) {
   const Quantity& q = map_.quantity(name);
-  if (!q.writable) throw MapError(map_.file().string() + ": quantity '" + name + "' is read-only");
+  if (!q.writable) throw ConfigError(map_.file().string() + ": quantity '" + name + "' is read-only");
   link_.write(q.address, encode(q, value));
 }
 

@@ -24,7 +24,7 @@ template <class Int>
 Int counts(const Quantity& q, double raw) {
   const double r = std::round(raw);
   if (!(r >= static_cast<double>(std::numeric_limits<Int>::min()) && r <= static_cast<double>(std::numeric_limits<Int>::max())))
-    throw MapError("quantity '" + q.name + "': value " + std::to_string(raw) + " counts does not fit its register type");
+    throw ConfigError("quantity '" + q.name + "': value " + std::to_string(raw) + " counts does not fit its register type");
   return static_cast<Int>(r);
 }
 
@@ -39,7 +39,7 @@ std::vector<std::uint16_t> encode(const Quantity& q, double si) {
     case RegisterType::kI32: return split(static_cast<std::uint32_t>(counts<std::int32_t>(q, raw)), q.word_order);
     case RegisterType::kF32: return split(std::bit_cast<std::uint32_t>(static_cast<float>(raw)), q.word_order);
   }
-  throw MapError("quantity '" + q.name + "': unknown register type");
+  throw ConfigError("quantity '" + q.name + "': unknown register type");
 }
 
 double decode(const Quantity& q, const std::uint16_t* w) {

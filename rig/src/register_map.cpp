@@ -7,7 +7,7 @@ namespace ldvrig::rig {
 namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& file, const std::string& key, const std::string& what) {
-  throw MapError(file.string() + ": " + key + ": " + what);
+  throw ConfigError(file.string() + ": " + key + ": " + what);
 }
 
 RegisterType parse_type(const std::string& s, const std::filesystem::path& f, const std::string& key) {
@@ -39,7 +39,7 @@ RegisterMap RegisterMap::load(const std::filesystem::path& file) {
   try {
     t = toml::parse_file(file.string());
   } catch (const toml::parse_error& e) {
-    throw MapError(file.string() + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
+    throw ConfigError(file.string() + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
   }
   RegisterMap m;
   m.file_ = file;
@@ -95,14 +95,14 @@ RegisterMap RegisterMap::load(const std::filesystem::path& file) {
 
 const Quantity& RegisterMap::quantity(const std::string& name) const {
   const auto it = quantities_.find(name);
-  if (it == quantities_.end()) throw MapError(file_.string() + ": no quantity '" + name + "' in this map");
+  if (it == quantities_.end()) throw ConfigError(file_.string() + ": no quantity '" + name + "' in this map");
   return it->second;
 }
 
 int RegisterMap::bit(const std::string& register_name, const std::string& bit_name) const {
   const auto r = bits_.find(register_name);
   if (r == bits_.end() || !r->second.contains(bit_name))
-    throw MapError(file_.string() + ": no bit '" + bit_name + "' of '" + register_name + "' in this map");
+    throw ConfigError(file_.string() + ": no bit '" + bit_name + "' of '" + register_name + "' in this map");
   return r->second.at(bit_name);
 }
 

@@ -20,7 +20,7 @@ std::string load_error(const std::filesystem::path& dir, const std::string& text
   std::ofstream(p) << text;
   try {
     RegisterMap::load(p);
-  } catch (const MapError& e) {
+  } catch (const ConfigError& e) {
     return e.what();
   }
   return "no error";
@@ -38,7 +38,7 @@ TEST(RegisterMap, LoadsTheSimulatedStageMap) {
   EXPECT_EQ(m.quantity("rotation_status").address, 207);
   EXPECT_EQ(m.bit("tilt_status", "fault"), 15);
   EXPECT_EQ(m.bit("rotation_control", "start_move"), 2);
-  EXPECT_THAT([&] { m.quantity("nothing"); }, ::testing::Throws<MapError>());
+  EXPECT_THAT([&] { m.quantity("nothing"); }, ::testing::Throws<ConfigError>());
 }
 
 TEST(RegisterMap, ReferenceAddressingIsOneBased) {
@@ -95,6 +95,6 @@ TEST(RegisterCodec, ImagesAreTheDocumentedOnes) {
   q.word_order = WordOrder::kHighFirst;
   EXPECT_EQ(encode(q, 1.0), (std::vector<std::uint16_t>{0x3F80, 0x0000}));  // IEEE 754 ABCD
   q.type = RegisterType::kU16;
-  EXPECT_THAT([&] { encode(q, 70000.0); }, ::testing::Throws<MapError>());
-  EXPECT_THAT([&] { encode(q, -1.0); }, ::testing::Throws<MapError>());
+  EXPECT_THAT([&] { encode(q, 70000.0); }, ::testing::Throws<ConfigError>());
+  EXPECT_THAT([&] { encode(q, -1.0); }, ::testing::Throws<ConfigError>());
 }

@@ -16,7 +16,7 @@ class MappedDevice {
   MappedDevice(ModbusLink& link, const RegisterMap& map) : link_(link), map_(map) {}
 
   double read(const std::string& quantity);
-  void write(const std::string& quantity, double value);  // throws MapError if read-only
+  void write(const std::string& quantity, double value);  // throws ConfigError if read-only
   // Sets one bit of a control register, then clears it (devices act on the rising bit).
   void pulse(const std::string& control, const std::string& bit);
   bool bit(const std::string& status, unsigned word, const std::string& bit) const;

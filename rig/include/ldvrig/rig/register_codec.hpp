@@ -9,7 +9,7 @@
 
 namespace ldvrig::rig {
 
-// Rounds to the nearest count; throws MapError naming the quantity if the value does not fit.
+// Rounds to the nearest count; throws ConfigError naming the quantity if the value does not fit.
 std::vector<std::uint16_t> encode(const Quantity& q, double value);
 double decode(const Quantity& q, const std::uint16_t* words);
 

@@ -11,7 +11,8 @@
 
 namespace ldvrig::rig {
 
-class MapError : public std::runtime_error {
+// A register map or station configuration that cannot be used; the message names file and key.
+class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -35,7 +36,7 @@ class RegisterMap {
   static RegisterMap load(const std::filesystem::path& file);
 
   const std::string& device_name() const { return device_name_; }
-  const Quantity& quantity(const std::string& name) const;  // throws MapError naming the map
+  const Quantity& quantity(const std::string& name) const;  // throws ConfigError naming the map
   // Bit number of a named bit of a register, e.g. bit("status", "fault").
   int bit(const std::string& register_name, const std::string& bit_name) const;
   const std::map<std::string, Quantity>& quantities() const { return quantities_; }

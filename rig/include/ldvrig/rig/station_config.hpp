@@ -1,0 +1,28 @@
+#pragma once
+// The station configuration (TOML): the stage's and the belt's links and register maps, and the
+// soft limits. Validated on load; every error names the file and the key.
+#include <filesystem>
+#include <string>
+
+#include "ldvrig/rig/belt.hpp"
+#include "ldvrig/rig/modbus_link.hpp"
+#include "ldvrig/rig/stage.hpp"
+
+namespace ldvrig::rig {
+
+struct DeviceConfig {
+  LinkConfig link;
+  std::filesystem::path map;
+};
+
+struct StationConfig {
+  std::filesystem::path file;
+  std::string id;
+  DeviceConfig stage, belt;
+  AxisLimits tilt, rotation;
+  BeltLimits belt_limits;
+
+  static StationConfig load(const std::filesystem::path& file);
+};
+
+}  // namespace ldvrig::rig

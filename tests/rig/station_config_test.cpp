@@ -1,0 +1,70 @@
+#include "ldvrig/rig/station_config.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <numbers>
+#include <regex>
+#include <sstream>
+
+#include "../nav/test_util.hpp"
+
+using namespace ldvrig::rig;
+using ::testing::HasSubstr;
+
+namespace {
+const std::filesystem::path kExample = std::filesystem::path(LDVRIG_FIXTURE_MAPS_DIR) / ".." / "stations" / "example-station.toml";
+
+std::string example_text() {
+  std::ifstream in(kExample);
+  std::stringstream s;
+  s << in.rdbuf();
+  // Maps relative to a copy elsewhere: make them absolute.
+  return std::regex_replace(s.str(), std::regex("\"\\.\\./maps/"), "\"" + std::string(LDVRIG_FIXTURE_MAPS_DIR) + "/");
+}
+
+std::string load_error(const std::filesystem::path& dir, const std::string& text) {
+  const auto p = dir / "station.toml";
+  std::ofstream(p) << text;
+  try {
+    StationConfig::load(p);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+std::string with(const std::string& text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.substr(0, at) + to + text.substr(at + from.size());
+}
+}  // namespace
+
+TEST(StationConfig, LoadsTheExample) {
+  const StationConfig c = StationConfig::load(kExample);
+  EXPECT_EQ(c.id, "example-bench-01");
+  EXPECT_EQ(c.stage.link.transport, LinkConfig::Transport::kTcp);
+  EXPECT_EQ(c.stage.link.port, 1502);
+  EXPECT_EQ(c.belt.link.transport, LinkConfig::Transport::kRtu);
+  EXPECT_EQ(c.belt.link.unit_id, 2);
+  EXPECT_NEAR(c.tilt.max_rad, 20.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_DOUBLE_EQ(c.belt_limits.max_speed_mps, 3.0);
+  EXPECT_THAT(c.tilt.source, HasSubstr("limits.tilt_deg"));
+}
+
+TEST(StationConfig, ErrorsNameTheFileAndTheKey) {
+  ldvrig::test::TempDir d;
+  const std::string f = (d.path() / "station.toml").string();
+  const std::string ok = example_text();
+  EXPECT_EQ(load_error(d.path(), ok), "no error");
+  EXPECT_THAT(load_error(d.path(), with(ok, "port = 1502", "port = 99999")), HasSubstr(f + ": stage.port: must be 1..65535"));
+  EXPECT_THAT(load_error(d.path(), with(ok, "transport = \"tcp\"", "transport = \"udp\"")), HasSubstr("stage.transport: must be"));
+  EXPECT_THAT(load_error(d.path(), with(ok, "tilt_deg = [-20.0, 20.0]", "tilt_deg = [20.0, -20.0]")), HasSubstr("limits.tilt_deg: min must be below max"));
+  EXPECT_THAT(load_error(d.path(), with(ok, "belt_max_speed_mps = 3.0", "belt_max_speed_mps = -1")), HasSubstr("limits.belt_max_speed_mps: must be positive"));
+  EXPECT_THAT(load_error(d.path(), with(ok, "parity = \"N\"", "parity = \"X\"")), HasSubstr("belt.parity"));
+  EXPECT_THAT(load_error(d.path(), with(ok, "sim-belt.toml", "nope.toml")), HasSubstr("belt.map: no such file"));
+  EXPECT_THAT(load_error(d.path(), with(ok, "id = \"example-bench-01\"", "id = 3")), HasSubstr("station.id: must be a string"));
+  EXPECT_THAT(load_error(d.path(), "[station\n"), HasSubstr(f + ":1:"));
+}
