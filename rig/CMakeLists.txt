@@ -8,6 +8,7 @@ target_link_libraries(ldvrig_registers PRIVATE tomlplusplus::tomlplusplus)
 
 add_library(ldvrig_rig
   src/drive_metadata.cpp
+  src/bench_session.cpp
   src/belt.cpp
   src/json_file.cpp
   src/mapped_device.cpp
@@ -21,10 +22,12 @@ target_include_directories(ldvrig_rig PUBLIC include ${CMAKE_BINARY_DIR}/generat
 target_link_libraries(ldvrig_rig PUBLIC ldvrig_nav ldvrig_registers nlohmann_json::nlohmann_json fmt::fmt PRIVATE PkgConfig::LIBMODBUS tomlplusplus::tomlplusplus)
 
 add_executable(ldvrig
+  app/bench_commands.cpp
   app/calibrate_command.cpp
   app/main.cpp
   app/nav_commands.cpp
   app/paper_command.cpp
   app/sim_drive_command.cpp
+  app/simulated_bench.cpp
 )
-target_link_libraries(ldvrig PRIVATE ldvrig_rig CLI11::CLI11)
+target_link_libraries(ldvrig PRIVATE ldvrig_rig ldvrig_fixtures CLI11::CLI11)

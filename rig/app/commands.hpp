@@ -26,6 +26,8 @@ void add_ins_command(CLI::App& app, const GlobalOptions& global);
 void add_dr_command(CLI::App& app, const GlobalOptions& global);
 void add_calibrate_command(CLI::App& app, const GlobalOptions& global);
 void add_paper_command(CLI::App& app, const GlobalOptions& global);
+void add_stage_command(CLI::App& app, const GlobalOptions& global);
+void add_belt_command(CLI::App& app, const GlobalOptions& global);
 
 // Writes a simulated drive folder (CSV files and drive.json); returns drive.json's content.
 nlohmann::json run_sim_drive(const nav::ScenarioConfig& config, const std::filesystem::path& out,

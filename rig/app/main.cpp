@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   ldvrig::app::add_dr_command(app, global);
   ldvrig::app::add_calibrate_command(app, global);
   ldvrig::app::add_paper_command(app, global);
+  ldvrig::app::add_stage_command(app, global);
+  ldvrig::app::add_belt_command(app, global);
 
   try {
     app.parse(argc, argv);

@@ -8,10 +8,14 @@ namespace ldvrig::rig {
 
 Belt::Belt(ModbusLink& link, const RegisterMap& map, BeltLimits limits) : device_(link, map), limits_(std::move(limits)) {}
 
-void Belt::run(double speed) {
-  if (!(std::abs(speed) <= limits_.max_speed_mps))
+void check_belt_speed(const BeltLimits& limits, double speed) {
+  if (!(std::abs(speed) <= limits.max_speed_mps))
     throw LimitError(fmt::format("belt speed {:.3f} m/s is outside the soft limit of +-{:.3f} m/s ({}); nothing was sent",
-                                 speed, limits_.max_speed_mps, limits_.source));
+                                 speed, limits.max_speed_mps, limits.source));
+}
+
+void Belt::run(double speed) {
+  check_belt_speed(limits_, speed);
   device_.write("speed_command", speed);
   device_.pulse("control", "run");
 }

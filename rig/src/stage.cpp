@@ -45,12 +45,16 @@ void Stage::enable(StageAxis a) { device_.pulse(std::string(axis_name(a)) + "_co
 void Stage::home(StageAxis a) { device_.pulse(std::string(axis_name(a)) + "_control", "home"); }
 void Stage::stop(StageAxis a) { device_.pulse(std::string(axis_name(a)) + "_control", "stop"); }
 
-void Stage::move_to(StageAxis a, double position, double speed, double accel) {
-  const AxisLimits& l = limits(a);
+void check_axis_move(const AxisLimits& l, StageAxis a, double position, double speed, double accel) {
   const std::string n = axis_name(a);
   check(position, l.min_rad, l.max_rad, n + " target", "deg", kDeg, l.source);
   check(speed, 0.0, l.max_speed_rad_s, n + " speed", "deg/s", kDeg, l.source);
   check(accel, 0.0, l.max_accel_rad_s2, n + " acceleration", "deg/s^2", kDeg, l.source);
+}
+
+void Stage::move_to(StageAxis a, double position, double speed, double accel) {
+  check_axis_move(limits(a), a, position, speed, accel);
+  const std::string n = axis_name(a);
   device_.write(n + "_target", position);
   device_.write(n + "_speed", speed);
   device_.write(n + "_acceleration", accel);

@@ -9,7 +9,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <numbers>
+
 #include "../nav/test_util.hpp"
+#include "ldvrig/fixtures/sim_belt.hpp"
+#include "ldvrig/fixtures/sim_stage.hpp"
 
 using ::testing::HasSubstr;
 
@@ -201,4 +205,69 @@ TEST_F(Cli, CalibrateRefusesBadDrivesWithExitCode2) {
   r = run_ldvrig("-q calibrate " + bad.string() + " --out " + (scratch_.path() / "c.json").string(), scratch_.path());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("gnss.csv:3: time goes backwards or repeats"));
+}
+
+namespace {
+// A station file whose stage and belt are simulated devices started by the test.
+struct StationOnLoopback {
+  ldvrig::fixtures::SimStage stage{std::filesystem::path(LDVRIG_FIXTURE_MAPS_DIR) / "sim-stage.toml",
+                                   ldvrig::fixtures::ModbusServer::tcp()};
+  ldvrig::fixtures::SimBelt belt{std::filesystem::path(LDVRIG_FIXTURE_MAPS_DIR) / "sim-belt.toml",
+                                 ldvrig::fixtures::ModbusServer::tcp()};
+  std::filesystem::path write(const std::filesystem::path& dir) {
+    const auto f = dir / "station.toml";
+    const std::string maps = LDVRIG_FIXTURE_MAPS_DIR;
+    std::ofstream(f) << "[station]\nid = \"test\"\n"
+                     << "[stage]\ntransport = \"tcp\"\nhost = \"127.0.0.1\"\nport = " << stage.server().port()
+                     << "\nmap = \"" << maps << "/sim-stage.toml\"\n"
+                     << "[belt]\ntransport = \"tcp\"\nhost = \"127.0.0.1\"\nport = " << belt.server().port()
+                     << "\nmap = \"" << maps << "/sim-belt.toml\"\n"
+                     << "[limits]\ntilt_deg = [-15, 15]\nrotation_deg = [-30, 30]\naxis_max_speed_deg_s = 20\n"
+                     << "axis_max_acceleration_deg_s2 = 80\nbelt_max_speed_mps = 2\n";
+    return f;
+  }
+};
+}  // namespace
+
+TEST_F(Cli, StageAndBeltAgainstAStationFile) {
+  StationOnLoopback bench;
+  const std::string station = " --station " + bench.write(scratch_.path()).string();
+  Result r = run_ldvrig("stage home" + station, scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_ldvrig("stage move --tilt-deg 7.5 --rot-deg -3 --json" + station, scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["tilt"]["position_deg"].get<double>(), 7.5, 0.001);
+  EXPECT_NEAR(j["rotation"]["position_deg"].get<double>(), -3.0, 0.001);
+  EXPECT_TRUE(j["tilt"]["in_position"].get<bool>());
+  EXPECT_NEAR(bench.stage.true_position("tilt"), 7.5 * std::numbers::pi / 180.0, 2e-5);
+
+  r = run_ldvrig("belt run --speed-mps 1.2" + station, scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(bench.belt.surface_speed(), 1.2, 0.01);
+  r = run_ldvrig("belt stop --json" + station, scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(r.out)["running"].get<bool>());
+}
+
+TEST_F(Cli, SoftLimitsRefuseOnTheCommandLineAndSendNothing) {
+  StationOnLoopback bench;
+  const std::string station = " --station " + bench.write(scratch_.path()).string();
+  const std::uint64_t stage_before = bench.stage.server().requests(), belt_before = bench.belt.server().requests();
+  Result r = run_ldvrig("stage move --tilt-deg 16 --rot-deg 0" + station, scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("tilt target 16.0000 deg is outside the soft limits [-15.0000, 15.0000] deg"));
+  EXPECT_THAT(r.err, HasSubstr("limits.tilt_deg"));
+  r = run_ldvrig("belt run --speed-mps -2.5" + station, scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("limits.belt_max_speed_mps"));
+  EXPECT_EQ(bench.stage.server().requests(), stage_before);
+  EXPECT_EQ(bench.belt.server().requests(), belt_before);
+}
+
+TEST_F(Cli, StageMoveOnTheSimulatedBench) {
+  const Result r = run_ldvrig("stage move --sim --tilt-deg -4 --rot-deg 12 --json", scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["rotation"]["position_deg"].get<double>(), 12.0, 0.001);
+  EXPECT_EQ(run_ldvrig("stage status", scratch_.path()).exit_code, 2);  // which bench?
 }

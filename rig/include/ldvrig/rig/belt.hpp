@@ -15,6 +15,9 @@ struct BeltLimits {
   std::string source = "default limits";
 };
 
+// Throws LimitError if a speed is beyond the soft limit; needs no device, sends nothing.
+void check_belt_speed(const BeltLimits& limits, double speed_mps);
+
 struct BeltStatus {
   double speed_mps = 0.0;  // encoder
   bool running = false, at_speed = false, fault = false;

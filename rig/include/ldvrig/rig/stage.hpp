@@ -25,6 +25,9 @@ struct AxisLimits {
 enum class StageAxis { kTilt, kRotation };
 const char* axis_name(StageAxis a);
 
+// Throws LimitError if a move would leave the soft limits; needs no device, sends nothing.
+void check_axis_move(const AxisLimits& limits, StageAxis a, double position_rad, double speed_rad_s, double accel_rad_s2);
+
 struct AxisStatus {
   double position_rad = 0.0;  // encoder
   double velocity_rad_s = 0.0;

@@ -1,0 +1,177 @@
+// ldvrig stage ... and ldvrig belt ...: drive the bench's devices by hand, against a station
+// configuration or the in-process simulated bench.
+#include <fmt/format.h>
+
+#include <numbers>
+
+#include "commands.hpp"
+#include "ldvrig/rig/bench_session.hpp"
+#include "simulated_bench.hpp"
+
+namespace ldvrig::app {
+
+namespace {
+using namespace std::chrono_literals;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct BenchArgs {
+  std::optional<std::filesystem::path> station;
+  bool sim = false;
+  bool json = false;
+};
+
+void add_bench_options(CLI::App* cmd, BenchArgs& a) {
+  auto* st = cmd->add_option("--station", a.station, "Station configuration (TOML)")->check(CLI::ExistingFile);
+  auto* sim = cmd->add_flag("--sim", a.sim, "Against an in-process simulated bench (Modbus TCP on loopback)");
+  st->excludes(sim);
+  cmd->add_flag("--json", a.json, "Print the result as JSON, for machines");
+}
+
+// Runs work on a session of the configured or simulated bench, once refuse(station) has passed:
+// a command the soft limits refuse opens no session and sends nothing.
+void with_bench(const BenchArgs& a, const std::function<void(rig::BenchSession&, bool simulated)>& work,
+                const std::function<void(const rig::StationConfig&)>& refuse = {}) {
+  if (!a.sim && !a.station) throw std::invalid_argument("say which bench: --station FILE or --sim");
+  std::unique_ptr<SimulatedBench> sim;
+  if (a.sim) sim = std::make_unique<SimulatedBench>();
+  const rig::StationConfig station = sim ? sim->station() : rig::StationConfig::load(*a.station);
+  if (refuse) refuse(station);
+  rig::BenchSession session(station);
+  work(session, a.sim);
+}
+
+nlohmann::json axis_json(const rig::AxisStatus& s) {
+  return {{"position_deg", s.position_rad / kDeg}, {"velocity_deg_s", s.velocity_rad_s / kDeg}, {"enabled", s.enabled},
+          {"homed", s.homed}, {"moving", s.moving}, {"in_position", s.in_position}, {"fault", s.fault},
+          {"fault_code", s.fault_code}};
+}
+
+void print_stage(rig::Stage& stage, bool json) {
+  const rig::AxisStatus t = stage.status(rig::StageAxis::kTilt), r = stage.status(rig::StageAxis::kRotation);
+  if (json) {
+    fmt::print("{}\n", nlohmann::json{{"tilt", axis_json(t)}, {"rotation", axis_json(r)}}.dump(2));
+    return;
+  }
+  for (const auto& [name, s] : {std::pair{"tilt", t}, std::pair{"rotation", r}})
+    fmt::print("{:<9} encoder {:+10.4f} deg  {:+8.3f} deg/s  {}{}{}{}{}\n", name, s.position_rad / kDeg, s.velocity_rad_s / kDeg,
+               s.enabled ? "enabled " : "disabled ", s.homed ? "homed " : "not-homed ", s.moving ? "moving " : "",
+               s.in_position ? "in-position " : "", s.fault ? fmt::format("FAULT {}", s.fault_code) : "");
+}
+
+void print_belt(rig::Belt& belt, bool json) {
+  const rig::BeltStatus s = belt.status();
+  if (json) {
+    fmt::print("{}\n", nlohmann::json{{"speed_mps", s.speed_mps}, {"running", s.running}, {"at_speed", s.at_speed},
+                                      {"fault", s.fault}, {"fault_code", s.fault_code}}
+                           .dump(2));
+    return;
+  }
+  fmt::print("belt      encoder {:+8.4f} m/s  {}{}{}\n", s.speed_mps, s.running ? "running " : "stopped ",
+             s.at_speed ? "at-speed " : "", s.fault ? fmt::format("FAULT {}", s.fault_code) : "");
+}
+
+void home_both(rig::Stage& stage) {
+  for (rig::StageAxis x : {rig::StageAxis::kTilt, rig::StageAxis::kRotation}) {
+    stage.enable(x);
+    stage.home(x);
+  }
+  for (rig::StageAxis x : {rig::StageAxis::kTilt, rig::StageAxis::kRotation})
+    stage.wait_settled(x, 0.0, 0.001 * kDeg, 100ms, 30s);
+}
+
+}  // namespace
+
+void add_stage_command(CLI::App& app, const GlobalOptions&) {
+  CLI::App* stage = app.add_subcommand("stage", "The tilt/rotation stage: status, home, move (encoder truth and flags)");
+  stage->require_subcommand(1);
+
+  auto sa = std::make_shared<BenchArgs>();
+  CLI::App* status = stage->add_subcommand("status", "Print both axes' encoder position, velocity and flags");
+  add_bench_options(status, *sa);
+  status->callback([sa] { with_bench(*sa, [&](rig::BenchSession& s, bool) { print_stage(s.stage(), sa->json); }); });
+
+  auto ha = std::make_shared<BenchArgs>();
+  CLI::App* home = stage->add_subcommand("home", "Enable and home both axes, and wait until they have settled at zero");
+  add_bench_options(home, *ha);
+  home->callback([ha] {
+    with_bench(*ha, [&](rig::BenchSession& s, bool) {
+      home_both(s.stage());
+      print_stage(s.stage(), ha->json);
+    });
+  });
+
+  struct MoveArgs : BenchArgs {
+    double tilt_deg = 0.0, rot_deg = 0.0, speed_deg_s = 10.0, accel_deg_s2 = 50.0, tolerance_deg = 0.001;
+  };
+  auto ma = std::make_shared<MoveArgs>();
+  CLI::App* move = stage->add_subcommand(
+      "move", "Move both axes to absolute angles and wait until the encoders have settled; a target outside the\n"
+              "soft limits is refused (exit 2, limit named) before anything is sent. With --sim the fresh\n"
+              "simulated stage is enabled and homed first.");
+  add_bench_options(move, *ma);
+  move->add_option("--tilt-deg", ma->tilt_deg, "Tilt target")->required();
+  move->add_option("--rot-deg", ma->rot_deg, "Rotation target")->required();
+  move->add_option("--speed-deg-s", ma->speed_deg_s, "Profile speed")->capture_default_str();
+  move->add_option("--accel-deg-s2", ma->accel_deg_s2, "Profile acceleration")->capture_default_str();
+  move->add_option("--tolerance-deg", ma->tolerance_deg, "Settled when the encoder stays this close for 0.2 s")->capture_default_str();
+  move->callback([ma] {
+    const std::pair<rig::StageAxis, double> goals[] = {{rig::StageAxis::kTilt, ma->tilt_deg * kDeg},
+                                                       {rig::StageAxis::kRotation, ma->rot_deg * kDeg}};
+    const double speed = ma->speed_deg_s * kDeg, accel = ma->accel_deg_s2 * kDeg;
+    with_bench(
+        *ma,
+        [&](rig::BenchSession& s, bool simulated) {
+          if (simulated) home_both(s.stage());
+          for (const auto& [axis, goal] : goals) s.stage().move_to(axis, goal, speed, accel);
+          for (const auto& [axis, goal] : goals) s.stage().wait_settled(axis, goal, ma->tolerance_deg * kDeg, 200ms, 60s);
+          print_stage(s.stage(), ma->json);
+        },
+        [&](const rig::StationConfig& st) {  // both axes checked before either moves
+          for (const auto& [axis, goal] : goals)
+            rig::check_axis_move(axis == rig::StageAxis::kTilt ? st.tilt : st.rotation, axis, goal, speed, accel);
+        });
+  });
+}
+
+void add_belt_command(CLI::App& app, const GlobalOptions&) {
+  CLI::App* belt = app.add_subcommand("belt", "The belt: run at a signed speed, stop, status (encoder truth and flags)");
+  belt->require_subcommand(1);
+
+  struct RunArgs : BenchArgs {
+    double speed_mps = 0.0;
+  };
+  auto ra = std::make_shared<RunArgs>();
+  CLI::App* run = belt->add_subcommand(
+      "run", "Run the belt at a signed speed and wait until the encoder has settled there; above the soft limit\n"
+             "it is refused (exit 2, limit named) before anything is sent");
+  add_bench_options(run, *ra);
+  run->add_option("--speed-mps", ra->speed_mps, "Surface speed, m/s (negative runs backwards)")->required();
+  run->callback([ra] {
+    with_bench(
+        *ra,
+        [&](rig::BenchSession& s, bool) {
+          s.belt().run(ra->speed_mps);
+          s.belt().wait_at_speed(ra->speed_mps, 0.01, 200ms, 60s);
+          print_belt(s.belt(), ra->json);
+        },
+        [&](const rig::StationConfig& st) { rig::check_belt_speed(st.belt_limits, ra->speed_mps); });
+  });
+
+  auto sa = std::make_shared<BenchArgs>();
+  CLI::App* stop = belt->add_subcommand("stop", "Stop the belt and wait until it is at rest");
+  add_bench_options(stop, *sa);
+  stop->callback([sa] {
+    with_bench(*sa, [&](rig::BenchSession& s, bool) {
+      s.belt().stop();
+      s.belt().wait_at_speed(0.0, 0.01, 200ms, 60s);
+      print_belt(s.belt(), sa->json);
+    });
+  });
+
+  auto ta = std::make_shared<BenchArgs>();
+  CLI::App* status = belt->add_subcommand("status", "Print the belt's encoder speed and flags");
+  add_bench_options(status, *ta);
+  status->callback([ta] { with_bench(*ta, [&](rig::BenchSession& s, bool) { print_belt(s.belt(), ta->json); }); });
+}
+
+}  // namespace ldvrig::app

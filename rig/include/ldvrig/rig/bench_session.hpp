@@ -1,0 +1,36 @@
+#pragma once
+// The bench as a session: one link per device from the station configuration, the maps, the
+// stage and belt drivers, and the one emergency path that stops the belt and brings the stage to
+// rest, whatever ended the work.
+#include <memory>
+
+#include "ldvrig/rig/belt.hpp"
+#include "ldvrig/rig/stage.hpp"
+#include "ldvrig/rig/station_config.hpp"
+
+namespace ldvrig::rig {
+
+class BenchSession {
+ public:
+  explicit BenchSession(const StationConfig& config);
+  // Leaving by an exception runs safe_stop() first.
+  ~BenchSession();
+
+  Stage& stage() { return stage_; }
+  Belt& belt() { return belt_; }
+  const StationConfig& config() const { return config_; }
+
+  // Belt stop, then both axes stop; each step tried even if another failed. Returns the errors
+  // it met (empty when all went through).
+  std::vector<std::string> safe_stop();
+
+ private:
+  StationConfig config_;
+  RegisterMap stage_map_, belt_map_;
+  ModbusLink stage_link_, belt_link_;
+  Stage stage_;
+  Belt belt_;
+  int uncaught_at_start_;
+};
+
+}  // namespace ldvrig::rig
