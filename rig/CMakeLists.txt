@@ -10,6 +10,7 @@ add_library(ldvrig_rig
   src/drive_metadata.cpp
   src/bench_session.cpp
   src/belt.cpp
+  src/interrupt.cpp
   src/json_file.cpp
   src/mapped_device.cpp
   src/modbus_link.cpp
@@ -27,6 +28,7 @@ add_executable(ldvrig
   app/main.cpp
   app/nav_commands.cpp
   app/paper_command.cpp
+  app/sim_bench_command.cpp
   app/sim_drive_command.cpp
   app/simulated_bench.cpp
 )

@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "ldvrig/rig/interrupt.hpp"
 #include "ldvrig/version.hpp"
 
 int main(int argc, char** argv) {
@@ -26,9 +27,14 @@ int main(int argc, char** argv) {
   ldvrig::app::add_paper_command(app, global);
   ldvrig::app::add_stage_command(app, global);
   ldvrig::app::add_belt_command(app, global);
+  ldvrig::app::add_sim_bench_command(app, global);
 
+  ldvrig::rig::install_interrupt_handlers();
   try {
     app.parse(argc, argv);
+  } catch (const ldvrig::rig::Aborted& e) {
+    std::fprintf(stderr, "ldvrig: aborted: %s; the belt and the stage were stopped\n", e.what());
+    return 3;
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "ldvrig/rig/interrupt.hpp"
 #include "ldvrig/rig/register_codec.hpp"
 
 namespace ldvrig::rig {
@@ -38,6 +39,7 @@ std::chrono::duration<double> wait_until_steady(const std::function<double()>& s
   const auto start = clock::now();
   auto inside_since = clock::time_point::max();
   for (;;) {
+    throw_if_interrupted();
     const auto now = clock::now();
     const double value = sample();
     if (std::abs(value - target) <= tolerance) {

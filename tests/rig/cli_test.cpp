@@ -9,7 +9,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
+
+#include <chrono>
+#include <functional>
 #include <numbers>
+#include <thread>
 
 #include "../nav/test_util.hpp"
 #include "ldvrig/fixtures/sim_belt.hpp"
@@ -270,4 +275,58 @@ TEST_F(Cli, StageMoveOnTheSimulatedBench) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NEAR(nlohmann::json::parse(r.out)["rotation"]["position_deg"].get<double>(), 12.0, 0.001);
   EXPECT_EQ(run_ldvrig("stage status", scratch_.path()).exit_code, 2);  // which bench?
+}
+
+namespace {
+// ldvrig started in the background (by its own pid), for signals.
+struct Spawned {
+  pid_t pid = -1;
+  Spawned(const std::string& args, const std::filesystem::path& scratch) {
+    const std::string cmd = "exec " + std::string(LDVRIG_BINARY) + " " + args + " >" + (scratch / "bg-out.txt").string() +
+                            " 2>" + (scratch / "bg-err.txt").string() + " </dev/null";
+    pid = fork();
+    if (pid == 0) {
+      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  int wait_exit() {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+};
+
+// Waits, with a bound, until pred() holds.
+bool eventually(const std::function<bool()>& pred) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+}  // namespace
+
+TEST_F(Cli, SigintDuringABeltRunAbortsWithCode3AndStopsTheBelt) {
+  StationOnLoopback bench;
+  const std::string station = " --station " + bench.write(scratch_.path()).string();
+  Spawned run("belt run --speed-mps 1.5" + station, scratch_.path());
+  ASSERT_TRUE(eventually([&] { return bench.belt.surface_speed() > 0.3; }));  // it is running
+  kill(run.pid, SIGINT);
+  EXPECT_EQ(run.wait_exit(), 3);
+  EXPECT_THAT(slurp(scratch_.path() / "bg-err.txt"), HasSubstr("aborted: interrupted by SIGINT"));
+  const Result status = run_ldvrig("belt status --json" + station, scratch_.path());
+  EXPECT_FALSE(nlohmann::json::parse(status.out)["running"].get<bool>());
+}
+
+TEST_F(Cli, SimBenchServesUntilSigterm) {
+  const auto station = scratch_.path() / "sim.toml";
+  Spawned bench("sim-bench --write-station " + station.string(), scratch_.path());
+  ASSERT_TRUE(eventually([&] { return std::filesystem::exists(station) && slurp(scratch_.path() / "bg-out.txt").find("station:") != std::string::npos; }));
+  EXPECT_THAT(slurp(scratch_.path() / "bg-out.txt"), HasSubstr("stage: tcp 127.0.0.1:"));
+  const Result r = run_ldvrig("stage status --json --station " + station.string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  kill(bench.pid, SIGTERM);
+  EXPECT_EQ(bench.wait_exit(), 0);
 }
