@@ -22,6 +22,8 @@ void Belt::run(double speed) {
 
 void Belt::stop() { device_.pulse("control", "stop"); }
 
+double Belt::encoder() { return device_.read("speed_encoder"); }
+
 BeltStatus Belt::status() {
   BeltStatus s;
   s.speed_mps = device_.read("speed_encoder");
@@ -35,7 +37,7 @@ BeltStatus Belt::status() {
 
 std::chrono::duration<double> Belt::wait_at_speed(double speed, double tolerance, std::chrono::duration<double> window,
                                                   std::chrono::duration<double> timeout) {
-  return wait_until_steady([&] { return status().speed_mps; }, speed, tolerance, window, timeout, "belt",
+  return wait_until_steady([&] { return encoder(); }, speed, tolerance, window, timeout, "belt",
                            [](double v) { return fmt::format("{:.4f} m/s", v); });
 }
 

@@ -41,6 +41,8 @@ AxisStatus Stage::status(StageAxis a) {
   return s;
 }
 
+double Stage::encoder(StageAxis a) { return device_.read(std::string(axis_name(a)) + "_position"); }
+
 void Stage::enable(StageAxis a) { device_.pulse(std::string(axis_name(a)) + "_control", "enable"); }
 void Stage::home(StageAxis a) { device_.pulse(std::string(axis_name(a)) + "_control", "home"); }
 void Stage::stop(StageAxis a) { device_.pulse(std::string(axis_name(a)) + "_control", "stop"); }
@@ -64,7 +66,7 @@ void Stage::move_to(StageAxis a, double position, double speed, double accel) {
 std::chrono::duration<double> Stage::wait_settled(StageAxis a, double target, double tolerance,
                                                   std::chrono::duration<double> window,
                                                   std::chrono::duration<double> timeout) {
-  return wait_until_steady([&] { return status(a).position_rad; }, target, tolerance, window, timeout, axis_name(a),
+  return wait_until_steady([&] { return encoder(a); }, target, tolerance, window, timeout, axis_name(a),
                            [](double rad) { return fmt::format("{:.4f} deg", rad / kDeg); });
 }
 

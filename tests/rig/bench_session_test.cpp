@@ -50,8 +50,10 @@ TEST(BenchSession, AnExceptionStopsTheBeltAndTheStage) {
   BenchSession after(c);
   EXPECT_FALSE(after.belt().status().running);
   after.belt().wait_at_speed(0.0, 0.01, 50ms, 5s);
-  after.stage().wait_settled(StageAxis::kTilt, after.stage().status(StageAxis::kTilt).position_rad, 0.01 * kDeg, 100ms, 5s);
-  EXPECT_LT(after.stage().status(StageAxis::kTilt).position_rad, 5 * kDeg);
+  // At rest: its velocity stays at zero.
+  wait_until_steady([&] { return after.stage().status(StageAxis::kTilt).velocity_rad_s; }, 0.0, 1e-4, 200ms, 5s, "tilt velocity",
+                    [](double v) { return std::to_string(v); });
+  EXPECT_LT(after.stage().encoder(StageAxis::kTilt), 5 * kDeg);
 }
 
 TEST(BenchSession, ANormalEndSendsNoStop) {

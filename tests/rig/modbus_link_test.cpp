@@ -24,7 +24,7 @@ LinkConfig link_to(const ModbusServer& s) {
   LinkConfig c;
   c.device_name = "sim-stage";
   c.port = s.port();
-  c.response_timeout_s = 0.1;
+  c.response_timeout_s = 1.0;  // generous: a loaded CI machine must not turn a reply into a timeout
   c.retries = 1;
   return c;
 }
@@ -89,7 +89,9 @@ TEST(ModbusLink, ReplyPastTheTimeoutIsRetriedThenReported) {
   const auto server_ptr = ModbusServer::tcp();
   ModbusServer& server = *server_ptr;
   server.delay_replies(0.3);
-  ModbusLink link(link_to(server));  // 0.1 s timeout, one retry
+  LinkConfig c = link_to(server);
+  c.response_timeout_s = 0.1;  // one retry
+  ModbusLink link(c);
   const std::string e = error_of([&] { link.read(10, 1); });
   EXPECT_THAT(e, HasSubstr("read holding register 10: no reply after 2 attempts"));
 }

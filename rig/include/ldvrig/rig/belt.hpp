@@ -32,6 +32,7 @@ class Belt {
   void run(double speed_mps);
   void stop();
   BeltStatus status();
+  double encoder();  // the encoder speed alone, one request
   // Waits until the encoder speed stays within tolerance of speed for window; returns how long
   // that took, or throws naming the speed it reads and the timeout.
   std::chrono::duration<double> wait_at_speed(double speed_mps, double tolerance_mps, std::chrono::duration<double> window,

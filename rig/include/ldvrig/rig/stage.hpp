@@ -40,6 +40,7 @@ class Stage {
   Stage(ModbusLink& link, const RegisterMap& map, AxisLimits tilt, AxisLimits rotation);
 
   AxisStatus status(StageAxis a);
+  double encoder(StageAxis a);  // the encoder position alone, one request
   void enable(StageAxis a);
   void home(StageAxis a);
   // Absolute move; throws LimitError (before sending anything) outside the soft limits.

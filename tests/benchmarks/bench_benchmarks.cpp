@@ -1,0 +1,99 @@
+// Speed of the bench's Modbus side (docs/benchmarks.md): a status poll over TCP and over RTU,
+// sampling the truth of all three encoders together, and the settling of a 10 deg tilt move.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <numbers>
+#include <vector>
+
+#include "../rig/pty_pair.hpp"
+#include "ldvrig/fixtures/sim_belt.hpp"
+#include "ldvrig/fixtures/sim_stage.hpp"
+#include "ldvrig/rig/bench_session.hpp"
+
+using namespace ldvrig;
+using namespace std::chrono_literals;
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+const std::filesystem::path kMaps = LDVRIG_FIXTURE_MAPS_DIR;
+
+// One poll of a status register per iteration, with its round trip's median and p99 as counters.
+void poll_with_percentiles(benchmark::State& state, rig::ModbusLink& link) {
+  std::vector<double> us;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(link.read(107, 1));
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(us.begin(), us.end());
+  state.counters["p50_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[us.size() * 99 / 100];
+}
+
+void BM_StatusPollTcp(benchmark::State& state) {
+  fixtures::SimStage sim(kMaps / "sim-stage.toml", fixtures::ModbusServer::tcp());
+  rig::LinkConfig c;
+  c.port = sim.server().port();
+  rig::ModbusLink link(c);
+  poll_with_percentiles(state, link);
+}
+BENCHMARK(BM_StatusPollTcp)->Unit(benchmark::kMicrosecond)->Iterations(5000)->UseRealTime();
+
+void BM_StatusPollRtu(benchmark::State& state) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ldvrig-bench-pty-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    const test::PtyPair pty(dir);
+    const auto server = fixtures::ModbusServer::rtu(pty.a().string(), 115200, 1);
+    rig::LinkConfig c;
+    c.transport = rig::LinkConfig::Transport::kRtu;
+    c.serial_port = pty.b().string();
+    rig::ModbusLink link(c);
+    poll_with_percentiles(state, link);
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_StatusPollRtu)->Unit(benchmark::kMicrosecond)->Iterations(5000)->UseRealTime();
+
+void BM_SampleThreeEncoders(benchmark::State& state) {
+  fixtures::SimStage stage(kMaps / "sim-stage.toml", fixtures::ModbusServer::tcp());
+  fixtures::SimBelt belt(kMaps / "sim-belt.toml", fixtures::ModbusServer::tcp());
+  rig::StationConfig c;
+  c.stage.link.port = stage.server().port();
+  c.stage.map = kMaps / "sim-stage.toml";
+  c.belt.link.port = belt.server().port();
+  c.belt.map = kMaps / "sim-belt.toml";
+  rig::BenchSession s(c);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(s.stage().encoder(rig::StageAxis::kTilt));
+    benchmark::DoNotOptimize(s.stage().encoder(rig::StageAxis::kRotation));
+    benchmark::DoNotOptimize(s.belt().encoder());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SampleThreeEncoders)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_TiltMove10DegToSettled(benchmark::State& state) {
+  fixtures::SimStage sim(kMaps / "sim-stage.toml", fixtures::ModbusServer::tcp());
+  const rig::RegisterMap map = rig::RegisterMap::load(kMaps / "sim-stage.toml");
+  rig::LinkConfig c;
+  c.port = sim.server().port();
+  rig::ModbusLink link(c);
+  const rig::AxisLimits limits{-20 * kDeg, 20 * kDeg, 30 * kDeg, 100 * kDeg, "bench"};
+  rig::Stage stage(link, map, limits, limits);
+  stage.enable(rig::StageAxis::kTilt);
+  stage.home(rig::StageAxis::kTilt);
+  stage.wait_settled(rig::StageAxis::kTilt, 0.0, 0.001 * kDeg, 50ms, 5s);
+  double goal = 0.0;
+  for (auto _ : state) {
+    goal = goal == 0.0 ? 10 * kDeg : 0.0;
+    stage.move_to(rig::StageAxis::kTilt, goal, 30 * kDeg, 100 * kDeg);
+    // Settled: within 0.001 deg for 0.1 s; the time reported is until it got there.
+    state.SetIterationTime(stage.wait_settled(rig::StageAxis::kTilt, goal, 0.001 * kDeg, 100ms, 10s).count());
+  }
+}
+BENCHMARK(BM_TiltMove10DegToSettled)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(6);
+
+}  // namespace
