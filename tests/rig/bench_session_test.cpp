@@ -48,8 +48,8 @@ TEST(BenchSession, AnExceptionStopsTheBeltAndTheStage) {
   }
   // A fresh session sees the belt stopped and the tilt axis braking to rest short of its target.
   BenchSession after(c);
-  EXPECT_FALSE(after.belt().status().running);
   after.belt().wait_at_speed(0.0, 0.01, 50ms, 5s);
+  EXPECT_FALSE(after.belt().status().running);
   // At rest: its velocity stays at zero.
   wait_until_steady([&] { return after.stage().status(StageAxis::kTilt).velocity_rad_s; }, 0.0, 1e-4, 200ms, 5s, "tilt velocity",
                     [](double v) { return std::to_string(v); });

@@ -39,7 +39,8 @@ TEST(Stage, HomesThenMovesAndSettlesOnTheEncoder) {
   b.stage.wait_settled(StageAxis::kTilt, 0.0, 0.001 * kDeg, 50ms, 5s);
   ASSERT_TRUE(b.stage.status(StageAxis::kTilt).homed);
   b.stage.move_to(StageAxis::kTilt, 10 * kDeg, 30 * kDeg, 100 * kDeg);
-  const auto took = b.stage.wait_settled(StageAxis::kTilt, 10 * kDeg, 0.001 * kDeg, 100ms, 5s);
+  // Tighter than the device's in-position band (1e-5 rad), so that it must report in position.
+  const auto took = b.stage.wait_settled(StageAxis::kTilt, 10 * kDeg, 3e-6, 100ms, 5s);
   const AxisStatus s = b.stage.status(StageAxis::kTilt);
   EXPECT_NEAR(s.position_rad, 10 * kDeg, 0.001 * kDeg);
   EXPECT_NEAR(b.sim.true_position("tilt"), 10 * kDeg, 0.001 * kDeg);
