@@ -2,9 +2,9 @@
 
 # Register maps and their codec: the contract of the bench's Modbus devices, shared with the
 # simulated devices of fixtures/ (as firmware_iface's frame codec is shared with the emulated LDV).
-add_library(ldvrig_registers src/register_codec.cpp src/register_map.cpp)
+add_library(ldvrig_registers src/register_codec.cpp src/register_map.cpp src/toml_file.cpp)
 target_include_directories(ldvrig_registers PUBLIC include)
-target_link_libraries(ldvrig_registers PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(ldvrig_registers PUBLIC tomlplusplus::tomlplusplus)
 
 add_library(ldvrig_rig
   src/drive_metadata.cpp

@@ -1,6 +1,6 @@
 #include "ldvrig/rig/register_map.hpp"
 
-#include <toml++/toml.h>
+#include "ldvrig/rig/toml_file.hpp"
 
 namespace ldvrig::rig {
 
@@ -35,12 +35,7 @@ double number(const toml::node_view<const toml::node>& n, double fallback, const
 }  // namespace
 
 RegisterMap RegisterMap::load(const std::filesystem::path& file) {
-  toml::table t;
-  try {
-    t = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(file.string() + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
-  }
+  const toml::table t = parse_toml_file(file);
   RegisterMap m;
   m.file_ = file;
   const auto name = t["device"]["name"].value<std::string>();

@@ -2,7 +2,7 @@
 
 #include <numbers>
 
-#include <toml++/toml.h>
+#include "ldvrig/rig/toml_file.hpp"
 
 namespace ldvrig::rig {
 
@@ -96,12 +96,7 @@ class Reader {
 }  // namespace
 
 StationConfig StationConfig::load(const std::filesystem::path& file) {
-  toml::table t;
-  try {
-    t = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(file.string() + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
-  }
+  const toml::table t = parse_toml_file(file);
   const Reader r(t, file);
   StationConfig c;
   c.file = file;

@@ -5,7 +5,6 @@
 
 #include <fstream>
 #include <numbers>
-#include <regex>
 #include <sstream>
 
 #include "../nav/test_util.hpp"
@@ -21,7 +20,11 @@ std::string example_text() {
   std::stringstream s;
   s << in.rdbuf();
   // Maps relative to a copy elsewhere: make them absolute.
-  return std::regex_replace(s.str(), std::regex("\"\\.\\./maps/"), "\"" + std::string(LDVRIG_FIXTURE_MAPS_DIR) + "/");
+  std::string text = s.str();
+  const std::string relative = "\"../maps/", absolute = "\"" + std::string(LDVRIG_FIXTURE_MAPS_DIR) + "/";
+  for (std::size_t at = text.find(relative); at != std::string::npos; at = text.find(relative, at))
+    text.replace(at, relative.size(), absolute);
+  return text;
 }
 
 std::string load_error(const std::filesystem::path& dir, const std::string& text) {
