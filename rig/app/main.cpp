@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
 
   CLI::App app{
       "ldvrig: hardware-in-the-loop bench and navigation toolkit for a 2D laser Doppler velocimeter.\n"
-      "Simulates drives, runs pure inertial navigation and LDV dead reckoning (Wang Qi et al., 2018).\n"
+      "Simulates drives; pure inertial navigation, the DGPS-aided Kalman calibration of the LDV and dead\n"
+      "reckoning after Wang Qi et al. (2018); drives the bench's stage and belt over Modbus, real or simulated.\n"
       "Exit codes: 0 done or pass, 1 fail, 2 error, 3 aborted."};
   app.set_version_flag("--version", std::string(ldvrig::kVersion) + " (" + ldvrig::kGitCommit +
                                         (ldvrig::kGitDirty ? ", dirty" : "") + ")");
