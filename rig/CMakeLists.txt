@@ -10,6 +10,7 @@ add_library(ldvrig_rig
   src/drive_metadata.cpp
   src/bench_session.cpp
   src/belt.cpp
+  src/heartbeat.cpp
   src/interrupt.cpp
   src/json_file.cpp
   src/mapped_device.cpp

@@ -43,7 +43,7 @@ void with_bench(const BenchArgs& a, const std::function<void(rig::BenchSession&,
 nlohmann::json axis_json(const rig::AxisStatus& s) {
   return {{"position_deg", s.position_rad / kDeg}, {"velocity_deg_s", s.velocity_rad_s / kDeg}, {"enabled", s.enabled},
           {"homed", s.homed}, {"moving", s.moving}, {"in_position", s.in_position}, {"fault", s.fault},
-          {"fault_code", s.fault_code}};
+          {"fault_code", s.fault_code}, {"fault_text", s.fault_text}};
 }
 
 void print_stage(rig::Stage& stage, bool json) {
@@ -55,19 +55,20 @@ void print_stage(rig::Stage& stage, bool json) {
   for (const auto& [name, s] : {std::pair{"tilt", t}, std::pair{"rotation", r}})
     fmt::print("{:<9} encoder {:+10.4f} deg  {:+8.3f} deg/s  {}{}{}{}{}\n", name, s.position_rad / kDeg, s.velocity_rad_s / kDeg,
                s.enabled ? "enabled " : "disabled ", s.homed ? "homed " : "not-homed ", s.moving ? "moving " : "",
-               s.in_position ? "in-position " : "", s.fault ? fmt::format("FAULT {}", s.fault_code) : "");
+               s.in_position ? "in-position " : "", s.fault ? fmt::format("FAULT ({})", s.fault_text) : "");
 }
 
 void print_belt(rig::Belt& belt, bool json) {
   const rig::BeltStatus s = belt.status();
   if (json) {
-    fmt::print("{}\n", nlohmann::json{{"speed_mps", s.speed_mps}, {"running", s.running}, {"at_speed", s.at_speed},
-                                      {"fault", s.fault}, {"fault_code", s.fault_code}}
-                           .dump(2));
+    nlohmann::json j{{"speed_mps", s.speed_mps}, {"running", s.running}, {"at_speed", nullptr},
+                     {"fault", s.fault}, {"fault_code", s.fault_code}, {"fault_text", s.fault_text}};
+    if (s.at_speed) j["at_speed"] = *s.at_speed;
+    fmt::print("{}\n", j.dump(2));
     return;
   }
   fmt::print("belt      encoder {:+8.4f} m/s  {}{}{}\n", s.speed_mps, s.running ? "running " : "stopped ",
-             s.at_speed ? "at-speed " : "", s.fault ? fmt::format("FAULT {}", s.fault_code) : "");
+             s.at_speed.value_or(false) ? "at-speed " : "", s.fault ? fmt::format("FAULT ({})", s.fault_text) : "");
 }
 
 void home_both(rig::Stage& stage) {

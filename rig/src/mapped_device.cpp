@@ -21,14 +21,16 @@ void MappedDevice::write(const std::string& name, double value) {
   link_.write(q.address, encode(q, value));
 }
 
-void MappedDevice::pulse(const std::string& control, const std::string& bit) {
+void MappedDevice::pulse(const std::string& control, const std::string& flag) { pulse_image(control, map_.flag(control, flag).image()); }
+
+void MappedDevice::pulse_image(const std::string& control, std::uint16_t image) {
   const Quantity& q = map_.quantity(control);
-  link_.write(q.address, std::vector<std::uint16_t>{static_cast<std::uint16_t>(1U << map_.bit(control, bit))});
+  link_.write(q.address, std::vector<std::uint16_t>{image});
   link_.write(q.address, std::vector<std::uint16_t>{0});
 }
 
-bool MappedDevice::bit(const std::string& status, unsigned word, const std::string& name) const {
-  return ((word >> map_.bit(status, name)) & 1U) != 0;
+bool MappedDevice::flag(const std::string& status, unsigned word, const std::string& name) const {
+  return map_.flag(status, name).in(word);
 }
 
 std::chrono::duration<double> wait_until_steady(const std::function<double()>& sample, double target, double tolerance,

@@ -61,6 +61,7 @@ void ModbusLink::disconnect() {
 
 template <class Op>
 void ModbusLink::attempt(const std::string& what, Op&& op) {
+  const std::lock_guard lock(mutex_);
   std::string last;
   for (int i = 0; i <= config_.retries; ++i) {
     try {

@@ -45,7 +45,7 @@ std::vector<std::uint16_t> encode(const Quantity& q, double si) {
 double decode(const Quantity& q, const std::uint16_t* w) {
   double raw = 0.0;
   switch (q.type) {
-    case RegisterType::kU16: raw = w[0]; break;
+    case RegisterType::kU16: raw = w[0] & q.mask; break;
     case RegisterType::kI16: raw = static_cast<std::int16_t>(w[0]); break;
     case RegisterType::kU32: raw = join(w, q.word_order); break;
     case RegisterType::kI32: raw = static_cast<std::int32_t>(join(w, q.word_order)); break;

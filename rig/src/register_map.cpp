@@ -32,6 +32,26 @@ double number(const toml::node_view<const toml::node>& n, double fallback, const
   fail(f, key, "must be a number");
 }
 
+Flag parse_flag(const toml::node& node, const std::filesystem::path& f, const std::string& key) {
+  Flag flag;
+  if (const auto n = node.value<int64_t>()) {
+    if (*n < 0 || *n > 15) fail(f, key, "must be a bit number 0..15");
+    flag.lsb = static_cast<int>(*n);
+    return flag;
+  }
+  const toml::table* t = node.as_table();
+  if (t == nullptr) fail(f, key, "must be a bit number 0..15 or a field { lsb = .., width = .., value = .. }");
+  const auto lsb = (*t)["lsb"].value<int64_t>(), width = (*t)["width"].value<int64_t>(), value = (*t)["value"].value<int64_t>();
+  if (!lsb || *lsb < 0 || *lsb > 15) fail(f, key + ".lsb", "must be a bit number 0..15");
+  if (!width || *width < 1 || *lsb + *width > 16) fail(f, key + ".width", "must be 1.." + std::to_string(16 - *lsb) + " bits");
+  if (!value || *value < 0 || *value >= (int64_t{1} << *width))
+    fail(f, key + ".value", "must fit in " + std::to_string(*width) + " bits");
+  flag.lsb = static_cast<int>(*lsb);
+  flag.width = static_cast<int>(*width);
+  flag.value = static_cast<unsigned>(*value);
+  return flag;
+}
+
 }  // namespace
 
 RegisterMap RegisterMap::load(const std::filesystem::path& file) {
@@ -67,21 +87,45 @@ RegisterMap RegisterMap::load(const std::filesystem::path& file) {
     x.scale = number(v["scale"], 1.0, file, key + ".scale");
     if (x.scale == 0.0) fail(file, key + ".scale", "must not be zero");
     x.offset = number(v["offset"], 0.0, file, key + ".offset");
+    if (v["mask"]) {
+      const auto mask = v["mask"].value<int64_t>();
+      if (!mask || *mask <= 0 || *mask > 0xFFFF || x.type != RegisterType::kU16)
+        fail(file, key + ".mask", "must be 1..0xFFFF, on a u16 quantity");
+      x.mask = static_cast<std::uint16_t>(*mask);
+    }
     const std::string access = v["access"].value_or<std::string>("r");
     if (access != "r" && access != "rw") fail(file, key + ".access", "must be \"r\" or \"rw\"");
     x.writable = access == "rw";
     m.quantities_[x.name] = x;
   }
-  if (const toml::table* bits = t["bits"].as_table()) {
-    for (const auto& [reg, node] : *bits) {
+  if (const toml::table* flags = t["bits"].as_table()) {
+    for (const auto& [reg, node] : *flags) {
       const std::string key = "bits." + std::string(reg.str());
       if (!m.quantities_.contains(std::string(reg.str()))) fail(file, key, "names no quantity of this map");
       const toml::table* b = node.as_table();
-      if (b == nullptr) fail(file, key, "must be a table of bit numbers");
-      for (const auto& [bit_name, bit_node] : *b) {
-        const auto n = bit_node.value<int64_t>();
-        if (!n || *n < 0 || *n > 15) fail(file, key + "." + std::string(bit_name.str()), "must be a bit number 0..15");
-        m.bits_[std::string(reg.str())][std::string(bit_name.str())] = static_cast<int>(*n);
+      if (b == nullptr) fail(file, key, "must be a table of flags");
+      for (const auto& [flag_name, flag_node] : *b)
+        m.flags_[std::string(reg.str())][std::string(flag_name.str())] =
+            parse_flag(flag_node, file, key + "." + std::string(flag_name.str()));
+    }
+  }
+  if (const toml::table* codes = t["fault_codes"].as_table()) {
+    for (const auto& [reg, node] : *codes) {
+      const std::string key = "fault_codes." + std::string(reg.str());
+      if (!m.quantities_.contains(std::string(reg.str()))) fail(file, key, "names no quantity of this map");
+      const toml::table* c = node.as_table();
+      if (c == nullptr) fail(file, key, "must be a table of \"code\" = \"meaning\"");
+      for (const auto& [code, text] : *c) {
+        const std::string code_key = key + "." + std::string(code.str());
+        int n = -1;
+        try {
+          n = std::stoi(std::string(code.str()));
+        } catch (const std::exception&) {
+        }
+        if (n < 0 || n > 65535) fail(file, code_key, "the key must be a code 0..65535");
+        const auto meaning = text.value<std::string>();
+        if (!meaning) fail(file, code_key, "must be a string saying what the code means");
+        m.fault_texts_[std::string(reg.str())][n] = *meaning;
       }
     }
   }
@@ -94,11 +138,24 @@ const Quantity& RegisterMap::quantity(const std::string& name) const {
   return it->second;
 }
 
-int RegisterMap::bit(const std::string& register_name, const std::string& bit_name) const {
-  const auto r = bits_.find(register_name);
-  if (r == bits_.end() || !r->second.contains(bit_name))
-    throw ConfigError(file_.string() + ": no bit '" + bit_name + "' of '" + register_name + "' in this map");
-  return r->second.at(bit_name);
+const Flag& RegisterMap::flag(const std::string& register_name, const std::string& flag_name) const {
+  if (!has_flag(register_name, flag_name))
+    throw ConfigError(file_.string() + ": no flag '" + flag_name + "' of '" + register_name + "' in this map");
+  return flags_.at(register_name).at(flag_name);
+}
+
+bool RegisterMap::has_flag(const std::string& register_name, const std::string& flag_name) const {
+  const auto r = flags_.find(register_name);
+  return r != flags_.end() && r->second.contains(flag_name);
+}
+
+std::string RegisterMap::fault_text(const std::string& register_name, int code) const {
+  const auto r = fault_texts_.find(register_name);
+  if (r != fault_texts_.end()) {
+    const auto c = r->second.find(code);
+    if (c != r->second.end()) return "code " + std::to_string(code) + ", " + c->second;
+  }
+  return "code " + std::to_string(code);
 }
 
 }  // namespace ldvrig::rig

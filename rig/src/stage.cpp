@@ -31,14 +31,23 @@ AxisStatus Stage::status(StageAxis a) {
   s.position_rad = device_.read(n + "_position");
   s.velocity_rad_s = device_.read(n + "_velocity");
   const auto word = static_cast<unsigned>(device_.read(n + "_status"));
-  const auto bit = [&](const char* b) { return device_.bit(n + "_status", word, b); };
+  const auto bit = [&](const char* b) { return device_.flag(n + "_status", word, b); };
   s.enabled = bit("enabled");
   s.homed = bit("homed");
   s.moving = bit("moving");
   s.in_position = bit("in_position");
   s.fault = bit("fault");
   s.fault_code = static_cast<int>(device_.read(n + "_fault_code"));
+  s.fault_text = device_.map().fault_text(n + "_fault_code", s.fault_code);
   return s;
+}
+
+double Stage::encoder_unless_faulted(StageAxis a) {
+  const AxisStatus s = status(a);
+  if (s.fault)
+    throw DeviceFault(fmt::format("{}: {} axis fault ({}) at {:.4f} deg", device_.describe(), axis_name(a), s.fault_text,
+                                  s.position_rad / kDeg));
+  return s.position_rad;
 }
 
 double Stage::encoder(StageAxis a) { return device_.read(std::string(axis_name(a)) + "_position"); }
@@ -46,6 +55,7 @@ double Stage::encoder(StageAxis a) { return device_.read(std::string(axis_name(a
 void Stage::enable(StageAxis a) { device_.pulse(std::string(axis_name(a)) + "_control", "enable"); }
 void Stage::home(StageAxis a) { device_.pulse(std::string(axis_name(a)) + "_control", "home"); }
 void Stage::stop(StageAxis a) { device_.pulse(std::string(axis_name(a)) + "_control", "stop"); }
+void Stage::reset_fault(StageAxis a) { device_.pulse(std::string(axis_name(a)) + "_control", "reset_fault"); }
 
 void check_axis_move(const AxisLimits& l, StageAxis a, double position, double speed, double accel) {
   const std::string n = axis_name(a);
@@ -66,7 +76,7 @@ void Stage::move_to(StageAxis a, double position, double speed, double accel) {
 std::chrono::duration<double> Stage::wait_settled(StageAxis a, double target, double tolerance,
                                                   std::chrono::duration<double> window,
                                                   std::chrono::duration<double> timeout) {
-  return wait_until_steady([&] { return encoder(a); }, target, tolerance, window, timeout, axis_name(a),
+  return wait_until_steady([&] { return encoder_unless_faulted(a); }, target, tolerance, window, timeout, axis_name(a),
                            [](double rad) { return fmt::format("{:.4f} deg", rad / kDeg); });
 }
 

@@ -83,6 +83,8 @@ class Reader {
     l.byte_timeout_s = positive(section + ".byte_timeout_s", 0.05);
     l.retries = integer(section + ".retries", 2);
     if (l.retries < 0 || l.retries > 10) fail(section + ".retries", "must be 0..10");
+    d.watchdog_s = number(section + ".watchdog_s", 1.0);
+    if (!(d.watchdog_s >= 0.0 && d.watchdog_s <= 60.0)) fail(section + ".watchdog_s", "must be 0 (off) .. 60 s");
     d.map = f_.parent_path() / text(section + ".map");
     if (!std::filesystem::exists(d.map)) fail(section + ".map", "no such file: " + d.map.string());
     return d;

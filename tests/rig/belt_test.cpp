@@ -1,4 +1,6 @@
-// The belt driver against the simulated belt, over Modbus TCP on loopback (low word first).
+// The belt driver against the simulated belt, over Modbus TCP on loopback: the simulated belt's
+// own map (signed speed, low word first) and a VFD's (Delta MS300: unsigned speed in 0.01 Hz,
+// direction and run state in two-bit fields).
 #include "ldvrig/rig/belt.hpp"
 
 #include <gmock/gmock.h>
@@ -13,11 +15,12 @@ using ldvrig::fixtures::SimBelt;
 using ::testing::HasSubstr;
 
 namespace {
-const std::filesystem::path kMap = std::filesystem::path(LDVRIG_FIXTURE_MAPS_DIR) / "sim-belt.toml";
+const std::filesystem::path kMaps = LDVRIG_FIXTURE_MAPS_DIR;
 
 struct BeltBench {
-  SimBelt sim{kMap, ModbusServer::tcp()};
-  RegisterMap map = RegisterMap::load(kMap);
+  explicit BeltBench(const char* map_file = "sim-belt.toml") : sim(kMaps / map_file, ModbusServer::tcp()), map(RegisterMap::load(kMaps / map_file)) {}
+  SimBelt sim;
+  RegisterMap map;
   ModbusLink link{[this] {
     LinkConfig c;
     c.device_name = "sim-belt";
@@ -28,8 +31,10 @@ struct BeltBench {
 };
 }  // namespace
 
-TEST(Belt, RunsInBothDirectionsAndSettlesOnTheEncoder) {
-  BeltBench b;
+class BeltMaps : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BeltMaps, RunsInBothDirectionsAndSettlesOnTheEncoder) {
+  BeltBench b(GetParam());
   for (double v : {1.5, -2.0}) {
     b.belt.run(v);
     b.belt.wait_at_speed(v, 0.01, 100ms, 5s);
@@ -41,6 +46,19 @@ TEST(Belt, RunsInBothDirectionsAndSettlesOnTheEncoder) {
   b.belt.stop();
   b.belt.wait_at_speed(0.0, 0.01, 100ms, 5s);
   EXPECT_FALSE(b.belt.status().running);
+}
+
+INSTANTIATE_TEST_SUITE_P(Belt, BeltMaps, ::testing::Values("sim-belt.toml", "delta-ms300-belt.toml"));
+
+TEST(Belt, AVfdMapCarriesTheDirectionInTheRunCommandAndTheStatus) {
+  BeltBench b("delta-ms300-belt.toml");
+  b.belt.run(-1.5);
+  b.belt.wait_at_speed(-1.5, 0.01, 100ms, 5s);
+  // On the wire as the drive's manual has it: 50.00 Hz unsigned at 2001H, reverse and running at 2119H.
+  EXPECT_EQ(b.sim.server().get(0x2001, 1)[0], 5000);
+  EXPECT_EQ(b.sim.server().get(0x2119, 1)[0] & 0x1B, 0x1B);
+  EXPECT_EQ(b.sim.server().get(0x2000, 1)[0], 0);  // the command is cleared to "no function" after the edge
+  EXPECT_FALSE(b.belt.status().at_speed.has_value());  // the map has no such flag
 }
 
 TEST(Belt, SoftLimitRefusesWithoutSendingAnything) {
@@ -60,7 +78,9 @@ TEST(Belt, ATripShowsAsAFaultAndTheBeltCoastsToRest) {
   b.belt.run(1.0);
   b.belt.wait_at_speed(1.0, 0.01, 50ms, 5s);
   b.sim.trip(1);
-  b.belt.wait_at_speed(0.0, 0.01, 50ms, 5s);
+  EXPECT_THAT([&] { b.belt.wait_at_speed(1.0, 0.01, 50ms, 5s); },
+              ::testing::ThrowsMessage<DeviceFault>(HasSubstr("belt drive fault (code 1, drive trip")));
+  wait_until_steady([&] { return b.sim.surface_speed(); }, 0.0, 1e-3, 50ms, 10s, "surface", [](double v) { return std::to_string(v); });
   const BeltStatus s = b.belt.status();
   EXPECT_TRUE(s.fault);
   EXPECT_EQ(s.fault_code, 1);

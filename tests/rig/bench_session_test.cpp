@@ -3,38 +3,15 @@
 
 #include <gtest/gtest.h>
 
-#include <numbers>
-
-#include "ldvrig/fixtures/sim_belt.hpp"
-#include "ldvrig/fixtures/sim_stage.hpp"
+#include "sim_bench_fixture.hpp"
 
 using namespace ldvrig::rig;
 using namespace std::chrono_literals;
-namespace fx = ldvrig::fixtures;
-
-namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
-const std::filesystem::path kMaps = LDVRIG_FIXTURE_MAPS_DIR;
-
-StationConfig station_for(fx::SimStage& stage, fx::SimBelt& belt) {
-  StationConfig c;
-  c.id = "test";
-  c.stage.link.device_name = "sim-stage";
-  c.stage.link.port = stage.server().port();
-  c.stage.map = kMaps / "sim-stage.toml";
-  c.belt.link.device_name = "sim-belt";
-  c.belt.link.port = belt.server().port();
-  c.belt.map = kMaps / "sim-belt.toml";
-  c.tilt = c.rotation = {-20 * kDeg, 20 * kDeg, 30 * kDeg, 100 * kDeg, "test"};
-  c.belt_limits = {3.0, "test"};
-  return c;
-}
-}  // namespace
+using ldvrig::test::kDeg;
 
 TEST(BenchSession, AnExceptionStopsTheBeltAndTheStage) {
-  fx::SimStage stage(kMaps / "sim-stage.toml", fx::ModbusServer::tcp());
-  fx::SimBelt belt(kMaps / "sim-belt.toml", fx::ModbusServer::tcp());
-  const StationConfig c = station_for(stage, belt);
+  ldvrig::test::SimBench bench;
+  const StationConfig c = bench.station();
   try {
     BenchSession s(c);
     s.stage().enable(StageAxis::kTilt);
@@ -46,20 +23,17 @@ TEST(BenchSession, AnExceptionStopsTheBeltAndTheStage) {
     throw std::runtime_error("a fault mid-run");
   } catch (const std::runtime_error&) {
   }
-  // A fresh session sees the belt stopped and the tilt axis braking to rest short of its target.
+  // The belt stopped and the tilt axis braked to rest short of its target.
+  bench.expect_at_rest();
+  EXPECT_LT(bench.stage.true_position("tilt"), 5 * kDeg);
   BenchSession after(c);
-  after.belt().wait_at_speed(0.0, 0.01, 50ms, 5s);
   EXPECT_FALSE(after.belt().status().running);
-  // At rest: its velocity stays at zero.
-  wait_until_steady([&] { return after.stage().status(StageAxis::kTilt).velocity_rad_s; }, 0.0, 1e-4, 200ms, 5s, "tilt velocity",
-                    [](double v) { return std::to_string(v); });
-  EXPECT_LT(after.stage().encoder(StageAxis::kTilt), 5 * kDeg);
+  EXPECT_FALSE(bench.stage.watchdog_tripped());  // the stop came from the host, not the watchdog
 }
 
 TEST(BenchSession, ANormalEndSendsNoStop) {
-  fx::SimStage stage(kMaps / "sim-stage.toml", fx::ModbusServer::tcp());
-  fx::SimBelt belt(kMaps / "sim-belt.toml", fx::ModbusServer::tcp());
-  const StationConfig c = station_for(stage, belt);
+  ldvrig::test::SimBench bench;
+  const StationConfig c = bench.station();
   {
     BenchSession s(c);
     s.belt().run(0.5);

@@ -12,11 +12,13 @@
 #include "ldvrig/fixtures/modbus_server.hpp"
 #include "../nav/test_util.hpp"
 #include "ldvrig/rig/register_codec.hpp"
+#include "command_output.hpp"
 #include "pty_pair.hpp"
 
 using namespace ldvrig::rig;
 using ldvrig::fixtures::ModbusServer;
 using ::testing::HasSubstr;
+using ldvrig::test::output_of;
 
 namespace {
 
@@ -36,15 +38,6 @@ std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "no error";
-}
-
-// Runs a command and returns what it printed.
-std::string output_of(const std::string& cmd) {
-  std::string out;
-  std::unique_ptr<FILE, int (*)(FILE*)> p(popen((cmd + " 2>&1").c_str(), "r"), &pclose);
-  std::array<char, 512> buf{};
-  while (p && fgets(buf.data(), buf.size(), p.get()) != nullptr) out += buf.data();
-  return out;
 }
 
 }  // namespace

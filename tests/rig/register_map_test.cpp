@@ -36,8 +36,8 @@ TEST(RegisterMap, LoadsTheSimulatedStageMap) {
   EXPECT_TRUE(tilt.writable);
   EXPECT_FALSE(m.quantity("tilt_position").writable);
   EXPECT_EQ(m.quantity("rotation_status").address, 207);
-  EXPECT_EQ(m.bit("tilt_status", "fault"), 15);
-  EXPECT_EQ(m.bit("rotation_control", "start_move"), 2);
+  EXPECT_EQ(m.flag("tilt_status", "fault").lsb, 15);
+  EXPECT_EQ(m.flag("rotation_control", "start_move").image(), 4);
   EXPECT_THAT([&] { m.quantity("nothing"); }, ::testing::Throws<ConfigError>());
 }
 

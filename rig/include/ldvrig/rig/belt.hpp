@@ -1,8 +1,11 @@
 #pragma once
 // The belt over Modbus, through its register map: signed speed in m/s, run, stop, status,
 // encoder speed, and waiting until the speed has settled. The soft limit on speed is checked
-// before anything is sent.
+// before anything is sent. Two kinds of map work: a signed speed command (the simulated belt),
+// or an unsigned one with forward/reverse flags in the run command and a reverse flag in the
+// status (VFDs such as the one of fixtures/maps/delta-ms300-belt.toml).
 #include <chrono>
+#include <optional>
 #include <string>
 
 #include "ldvrig/rig/mapped_device.hpp"
@@ -20,8 +23,10 @@ void check_belt_speed(const BeltLimits& limits, double speed_mps);
 
 struct BeltStatus {
   double speed_mps = 0.0;  // encoder
-  bool running = false, at_speed = false, fault = false;
+  bool running = false, fault = false;
+  std::optional<bool> at_speed;  // where the map has the flag
   int fault_code = 0;
+  std::string fault_text;
 };
 
 class Belt {
@@ -33,12 +38,17 @@ class Belt {
   void stop();
   BeltStatus status();
   double encoder();  // the encoder speed alone, one request
+  void reset_fault();
   // Waits until the encoder speed stays within tolerance of speed for window; returns how long
-  // that took, or throws naming the speed it reads and the timeout.
+  // that took, or throws naming the speed it reads and the timeout; throws DeviceFault as soon
+  // as the drive reports a fault.
   std::chrono::duration<double> wait_at_speed(double speed_mps, double tolerance_mps, std::chrono::duration<double> window,
                                               std::chrono::duration<double> timeout);
 
  private:
+  double signed_speed(double encoder, unsigned status_word) const;
+  double encoder_unless_faulted();
+
   MappedDevice device_;
   BeltLimits limits_;
 };

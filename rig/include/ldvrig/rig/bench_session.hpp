@@ -1,10 +1,13 @@
 #pragma once
 // The bench as a session: one link per device from the station configuration, the maps, the
-// stage and belt drivers, and the one emergency path that stops the belt and brings the stage to
-// rest, whatever ended the work.
+// stage and belt drivers, a heartbeat for each device whose map has a watchdog, and the one
+// emergency path that stops the belt and brings the stage to rest, whatever ended the work. When
+// the link itself is lost, the devices' watchdogs stop them.
 #include <memory>
+#include <optional>
 
 #include "ldvrig/rig/belt.hpp"
+#include "ldvrig/rig/heartbeat.hpp"
 #include "ldvrig/rig/stage.hpp"
 #include "ldvrig/rig/station_config.hpp"
 
@@ -30,6 +33,7 @@ class BenchSession {
   ModbusLink stage_link_, belt_link_;
   Stage stage_;
   Belt belt_;
+  std::optional<Heartbeat> stage_heartbeat_, belt_heartbeat_;  // last: they stop before the links go
   int uncaught_at_start_;
 };
 

@@ -1,6 +1,6 @@
 #pragma once
-// A Modbus device seen through its register map: quantities read and written in SI units, control
-// bits pulsed, status bits tested; and the bounded wait until a readback holds steady at a value.
+// A Modbus device seen through its register map: quantities read and written in SI units, command
+// flags pulsed, status flags tested; and the bounded wait until a readback holds steady at a value.
 // The stage and belt drivers are built on it.
 #include <chrono>
 #include <functional>
@@ -11,16 +11,25 @@
 
 namespace ldvrig::rig {
 
+// A device reported a fault (its fault flag or code); the message names the device and the code.
+class DeviceFault : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class MappedDevice {
  public:
   MappedDevice(ModbusLink& link, const RegisterMap& map) : link_(link), map_(map) {}
 
   double read(const std::string& quantity);
   void write(const std::string& quantity, double value);  // throws ConfigError if read-only
-  // Sets one bit of a control register, then clears it (devices act on the rising bit).
-  void pulse(const std::string& control, const std::string& bit);
-  bool bit(const std::string& status, unsigned word, const std::string& bit) const;
+  // Writes a command flag's image to a control register, then clears it (devices act on the
+  // edge); pulse_image writes several flags at once (a VFD's run with its direction).
+  void pulse(const std::string& control, const std::string& flag);
+  void pulse_image(const std::string& control, std::uint16_t image);
+  bool flag(const std::string& status, unsigned word, const std::string& flag) const;
   const RegisterMap& map() const { return map_; }
+  std::string describe() const { return link_.describe(); }
 
  private:
   ModbusLink& link_;

@@ -2,8 +2,10 @@
 // One Modbus link (TCP or RTU) over libmodbus, as the bench's drivers use it: timeouts from the
 // configuration, bounded retries and reconnects of its own (libmodbus's LINK error recovery can
 // hang for seconds, so it is off), and errors that name the device, the function, the registers
-// and the Modbus exception. A link is not thread-safe: one per thread, like its context.
+// and the Modbus exception. Requests from several threads (the session's and its heartbeat's) are
+// serialized: one at a time on the wire, as a serial line needs anyway.
 #include <cstdint>
+#include <mutex>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -63,6 +65,7 @@ class ModbusLink {
   void attempt(const std::string& what, Op&& op);
 
   LinkConfig config_;
+  std::mutex mutex_;  // libmodbus contexts are not thread-safe
   modbus_t* ctx_ = nullptr;
 };
 

@@ -1,8 +1,9 @@
 #pragma once
 // Register maps are data (TOML files under fixtures/maps/), not code: per quantity its address
 // (PDU, 0-based, whatever the file's addressing), type, word order, scale and offset to SI and
-// access; per status register its named bits. Loading validates everything and names the file
-// and the key of any error, so that a user adapts a map, not code.
+// access; per command or status register its named flags; per fault-code register what each code
+// means. Loading validates everything and names the file and the key of any error, so that a user
+// adapts a map, not code.
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -27,8 +28,20 @@ struct Quantity {
   WordOrder word_order = WordOrder::kHighFirst;
   double scale = 1.0;   // SI = raw * scale + offset
   double offset = 0.0;
+  std::uint16_t mask = 0xFFFF;  // u16 only: the bits that carry the value (a fault code in the low byte)
   bool writable = false;
   int words() const { return type == RegisterType::kU16 || type == RegisterType::kI16 ? 1 : 2; }
+};
+
+// A named flag of a command or status register: `width` bits from `lsb` that read `value` when it
+// is set; a single bit is width 1, value 1. Drives that pack states into two-bit fields (a VFD's
+// "01 stop, 10 run") are written as fields. As a command its image is value << lsb.
+struct Flag {
+  int lsb = 0;
+  int width = 1;
+  unsigned value = 1;
+  bool in(unsigned word) const { return ((word >> lsb) & ((1U << width) - 1U)) == value; }
+  std::uint16_t image() const { return static_cast<std::uint16_t>(value << lsb); }
 };
 
 class RegisterMap {
@@ -37,8 +50,12 @@ class RegisterMap {
 
   const std::string& device_name() const { return device_name_; }
   const Quantity& quantity(const std::string& name) const;  // throws ConfigError naming the map
-  // Bit number of a named bit of a register, e.g. bit("status", "fault").
-  int bit(const std::string& register_name, const std::string& bit_name) const;
+  bool has_quantity(const std::string& name) const { return quantities_.contains(name); }
+  // A named flag of a register, e.g. flag("status", "fault"); throws ConfigError naming the map.
+  const Flag& flag(const std::string& register_name, const std::string& flag_name) const;
+  bool has_flag(const std::string& register_name, const std::string& flag_name) const;
+  // What a fault code means, from the map's [fault_codes.<register>] table ("code 7" if it says nothing).
+  std::string fault_text(const std::string& register_name, int code) const;
   const std::map<std::string, Quantity>& quantities() const { return quantities_; }
   const std::filesystem::path& file() const { return file_; }
 
@@ -46,7 +63,8 @@ class RegisterMap {
   std::filesystem::path file_;
   std::string device_name_;
   std::map<std::string, Quantity> quantities_;
-  std::map<std::string, std::map<std::string, int>> bits_;
+  std::map<std::string, std::map<std::string, Flag>> flags_;
+  std::map<std::string, std::map<int, std::string>> fault_texts_;
 };
 
 }  // namespace ldvrig::rig

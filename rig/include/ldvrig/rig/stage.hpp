@@ -33,6 +33,7 @@ struct AxisStatus {
   double velocity_rad_s = 0.0;
   bool enabled = false, homed = false, moving = false, in_position = false, fault = false;
   int fault_code = 0;
+  std::string fault_text;  // the code and what the map says it means
 };
 
 class Stage {
@@ -46,14 +47,17 @@ class Stage {
   // Absolute move; throws LimitError (before sending anything) outside the soft limits.
   void move_to(StageAxis a, double position_rad, double speed_rad_s, double accel_rad_s2);
   void stop(StageAxis a);
+  void reset_fault(StageAxis a);
   // Waits until the encoder stays within tolerance of target for settle_window; returns how long
-  // it took from the call, or throws naming the axis, where it is and the timeout.
+  // it took from the call, or throws naming the axis, where it is and the timeout; throws
+  // DeviceFault as soon as the axis reports a fault.
   std::chrono::duration<double> wait_settled(StageAxis a, double target_rad, double tolerance_rad,
                                              std::chrono::duration<double> settle_window,
                                              std::chrono::duration<double> timeout);
 
  private:
   const AxisLimits& limits(StageAxis a) const { return a == StageAxis::kTilt ? tilt_ : rotation_; }
+  double encoder_unless_faulted(StageAxis a);
 
   MappedDevice device_;
   AxisLimits tilt_, rotation_;

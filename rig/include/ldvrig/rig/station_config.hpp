@@ -13,6 +13,7 @@ namespace ldvrig::rig {
 struct DeviceConfig {
   LinkConfig link;
   std::filesystem::path map;
+  double watchdog_s = 1.0;  // the device's communication watchdog, where its map has one; 0 leaves it off
 };
 
 struct StationConfig {

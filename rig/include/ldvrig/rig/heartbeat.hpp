@@ -1,0 +1,40 @@
+#pragma once
+// Keeps a device's communication watchdog fed, where its map has one (watchdog_timeout and
+// heartbeat): arms it, then writes the heartbeat from a thread of its own at a quarter of the
+// timeout, over the session's link. If the host dies or the link is lost, the device stops by
+// itself within the timeout. Destruction stops the beat and disarms the watchdog.
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "ldvrig/rig/mapped_device.hpp"
+
+namespace ldvrig::rig {
+
+class Heartbeat {
+ public:
+  static bool supported(const RegisterMap& map) { return map.has_quantity("watchdog_timeout") && map.has_quantity("heartbeat"); }
+
+  Heartbeat(ModbusLink& link, const RegisterMap& map, double timeout_s);  // throws if the device cannot be armed
+  ~Heartbeat();
+  Heartbeat(const Heartbeat&) = delete;
+  Heartbeat& operator=(const Heartbeat&) = delete;
+
+  // The first error met by the beat since it started ("" when none).
+  std::string error() const;
+
+ private:
+  void beat();
+
+  MappedDevice device_;
+  double period_s_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::string error_;
+  std::thread thread_;
+};
+
+}  // namespace ldvrig::rig

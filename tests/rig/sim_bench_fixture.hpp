@@ -1,0 +1,49 @@
+#pragma once
+// The simulated stage and belt over Modbus TCP on loopback, a station configuration for them, and
+// the check that the bench has come to rest (from the simulators' truth, not over Modbus).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <numbers>
+
+#include "ldvrig/fixtures/sim_belt.hpp"
+#include "ldvrig/fixtures/sim_stage.hpp"
+#include "ldvrig/rig/mapped_device.hpp"
+#include "ldvrig/rig/station_config.hpp"
+
+namespace ldvrig::test {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+inline const std::filesystem::path kMaps = LDVRIG_FIXTURE_MAPS_DIR;
+
+struct SimBench {
+  fixtures::SimStage stage{kMaps / "sim-stage.toml", fixtures::ModbusServer::tcp()};
+  fixtures::SimBelt belt{kMaps / "sim-belt.toml", fixtures::ModbusServer::tcp()};
+
+  rig::StationConfig station() {
+    rig::StationConfig c;
+    c.id = "test";
+    c.stage.link.device_name = "sim-stage";
+    c.stage.link.port = stage.server().port();
+    c.stage.link.response_timeout_s = 1.0;  // generous: a loaded CI machine must not turn a reply into a timeout
+    c.stage.map = kMaps / "sim-stage.toml";
+    c.belt.link.device_name = "sim-belt";
+    c.belt.link.port = belt.server().port();
+    c.belt.link.response_timeout_s = 1.0;
+    c.belt.map = kMaps / "sim-belt.toml";
+    c.tilt = c.rotation = {-20 * kDeg, 20 * kDeg, 30 * kDeg, 100 * kDeg, "test"};
+    c.belt_limits = {3.0, "test"};
+    return c;
+  }
+
+  // The belt's surface has stopped and both axes have stayed still for 0.2 s (bounded: 10 s).
+  void expect_at_rest() {
+    using namespace std::chrono_literals;
+    const auto show = [](double v) { return std::to_string(v); };
+    EXPECT_NO_THROW(rig::wait_until_steady([&] { return belt.surface_speed(); }, 0.0, 1e-3, 200ms, 10s, "belt surface", show));
+    for (const char* axis : {"tilt", "rotation"})
+      EXPECT_NO_THROW(rig::wait_until_steady([&] { return stage.true_velocity(axis); }, 0.0, 1e-9, 200ms, 10s, axis, show));
+  }
+};
+
+}  // namespace ldvrig::test
