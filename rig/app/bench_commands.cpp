@@ -73,6 +73,7 @@ void print_belt(rig::Belt& belt, bool json) {
 
 void home_both(rig::Stage& stage) {
   for (rig::StageAxis x : {rig::StageAxis::kTilt, rig::StageAxis::kRotation}) {
+    stage.reset_fault(x);  // homing is how an operator recovers an axis after a fault
     stage.enable(x);
     stage.home(x);
   }

@@ -14,12 +14,28 @@ namespace ldvrig::app {
 
 namespace {
 
+std::string where(const rig::LinkConfig& l) {
+  return l.transport == rig::LinkConfig::Transport::kTcp ? fmt::format("tcp {}:{}", l.host, l.port)
+                                                          : fmt::format("rtu {} {} {}", l.serial_port, l.baud, l.parity);
+}
+
 void write_station(const rig::StationConfig& s, const std::filesystem::path& file) {
   std::ofstream out(file);
   out << "# Station of a running `ldvrig sim-bench`.\n[station]\nid = \"sim-bench\"\n";
-  for (const auto& [name, d] : {std::pair{"stage", s.stage}, std::pair{"belt", s.belt}})
-    out << fmt::format("[{}]\ntransport = \"tcp\"\nhost = \"{}\"\nport = {}\nunit_id = {}\nmap = \"{}\"\n", name, d.link.host,
-                       d.link.port, d.link.unit_id, std::filesystem::absolute(d.map).string());
+  for (const auto& [name, d] : {std::pair{"stage", s.stage}, std::pair{"belt", s.belt}}) {
+    const rig::LinkConfig& l = d.link;
+    out << fmt::format("[{}]\n", name);
+    if (l.transport == rig::LinkConfig::Transport::kTcp) {
+      out << fmt::format("transport = \"tcp\"\nhost = \"{}\"\nport = {}\n", l.host, l.port);
+    } else {
+      if (l.serial_port.empty())
+        throw rig::ConfigError(std::string("--write-station: the ") + name +
+                               " is on RTU: its section of the configuration needs client_serial_port, the other end of "
+                               "the line, for the station file");
+      out << fmt::format("transport = \"rtu\"\nserial_port = \"{}\"\nbaud = {}\n", l.serial_port, l.baud);
+    }
+    out << fmt::format("unit_id = {}\nmap = \"{}\"\n", l.unit_id, std::filesystem::absolute(d.map).string());
+  }
   out << "[limits]\ntilt_deg = [-20, 20]\nrotation_deg = [-45, 45]\naxis_max_speed_deg_s = 30\n"
          "axis_max_acceleration_deg_s2 = 100\nbelt_max_speed_mps = 3\n";
   if (!out) throw std::runtime_error(file.string() + ": cannot write");
@@ -29,16 +45,28 @@ void write_station(const rig::StationConfig& s, const std::filesystem::path& fil
 
 void add_sim_bench_command(CLI::App& app, const GlobalOptions&) {
   auto station = std::make_shared<std::optional<std::filesystem::path>>();
+  auto config = std::make_shared<std::optional<std::filesystem::path>>();
   CLI::App* cmd = app.add_subcommand(
       "sim-bench",
-      "Serve the simulated stage and belt as Modbus TCP servers on loopback (maps in fixtures/maps/) until\n"
-      "SIGINT or SIGTERM; prints their addresses, and with --write-station a station file for --station.");
+      "Serve the simulated stage and belt as Modbus servers (TCP on loopback, or RTU on a serial line) until\n"
+      "SIGINT or SIGTERM; prints their addresses, and with --write-station a station file for --station.\n"
+      "--config sets transports, maps, physics and injected faults (fixtures/sim-bench/example.toml).");
+  cmd->add_option("--config", *config, "Sim-bench configuration (TOML)")->check(CLI::ExistingFile);
   cmd->add_option("--write-station", *station, "Write a station configuration pointing at the servers");
-  cmd->callback([station] {
-    SimulatedBench bench;
+  cmd->callback([station, config] {
+    const fixtures::SimBenchConfig c = *config ? fixtures::SimBenchConfig::load(**config) : fixtures::SimBenchConfig::defaults();
+    SimulatedBench bench(c);
     const rig::StationConfig& s = bench.station();
-    fmt::print("stage: tcp 127.0.0.1:{} unit {} map {}\n", s.stage.link.port, s.stage.link.unit_id, s.stage.map.string());
-    fmt::print("belt:  tcp 127.0.0.1:{} unit {} map {}\n", s.belt.link.port, s.belt.link.unit_id, s.belt.map.string());
+    const auto serving = [](const fixtures::SimDeviceConfig& d, const rig::DeviceConfig& client) {
+      return d.rtu ? fmt::format("rtu {} {} N", d.serial_port, d.baud) : where(client.link);
+    };
+    fmt::print("stage: {} unit {} map {}\n", serving(c.stage, s.stage), s.stage.link.unit_id, s.stage.map.string());
+    fmt::print("belt:  {} unit {} map {}\n", serving(c.belt, s.belt), s.belt.link.unit_id, s.belt.map.string());
+    for (const auto& [name, d] : {std::pair{"stage", &c.stage}, std::pair{"belt", &c.belt}})
+      for (const fixtures::InjectedFault& f : d->faults)
+        fmt::print("{}: will inject {}{} after {:.3f} s\n", name, fixtures::fault_kind_name(f.kind),
+                   is_network_fault(f.kind) ? "" : " on " + (std::string(name) == "stage" ? f.axis : std::string("the belt")),
+                   f.after_s);
     if (*station) {
       write_station(s, **station);
       fmt::print("station: {}\n", station->value().string());

@@ -6,23 +6,33 @@ namespace ldvrig::app {
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
-const std::filesystem::path kMaps = LDVRIG_FIXTURE_MAPS_DIR;
 
-rig::DeviceConfig device(const char* name, int port, const char* map) {
+// How a client reaches a simulated device.
+rig::DeviceConfig client_of(const fixtures::SimDeviceConfig& sim, fixtures::SimDevice& device) {
   rig::DeviceConfig d;
-  d.link.device_name = name;
-  d.link.port = port;
-  d.map = kMaps / map;
+  d.link.device_name = device.map().device_name();
+  d.link.unit_id = sim.unit_id;
+  if (sim.rtu) {
+    d.link.transport = rig::LinkConfig::Transport::kRtu;
+    d.link.serial_port = sim.client_serial_port;  // empty where the configuration does not say
+    d.link.baud = sim.baud;
+  } else {
+    d.link.port = device.server().port();
+  }
+  d.map = sim.map;
   return d;
 }
 }  // namespace
 
-SimulatedBench::SimulatedBench()
-    : stage_(kMaps / "sim-stage.toml", fixtures::ModbusServer::tcp()), belt_(kMaps / "sim-belt.toml", fixtures::ModbusServer::tcp()) {
+SimulatedBench::SimulatedBench(const fixtures::SimBenchConfig& c)
+    : stage_(c.stage.map, c.stage.make_server(), c.axis_physics, c.stage.seed),
+      belt_(c.belt.map, c.belt.make_server(), c.belt_physics, c.belt.seed) {
+  for (const fixtures::InjectedFault& f : c.stage.faults) stage_.inject(f);
+  for (const fixtures::InjectedFault& f : c.belt.faults) belt_.inject(f);
   station_.file = "(simulated bench)";
   station_.id = "sim";
-  station_.stage = device("sim-stage", stage_.server().port(), "sim-stage.toml");
-  station_.belt = device("sim-belt", belt_.server().port(), "sim-belt.toml");
+  station_.stage = client_of(c.stage, stage_);
+  station_.belt = client_of(c.belt, belt_);
   const std::string source = "the simulated bench's limits";
   station_.tilt = {-20 * kDeg, 20 * kDeg, 30 * kDeg, 100 * kDeg, source};
   station_.rotation = {-45 * kDeg, 45 * kDeg, 30 * kDeg, 100 * kDeg, source};

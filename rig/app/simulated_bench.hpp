@@ -1,18 +1,18 @@
 #pragma once
-// The in-process simulated bench of --sim runs: the simulated stage and belt as real Modbus TCP
-// servers on loopback, and a station configuration that points at them. Only the ldvrig
-// program wires fixtures in; the rig library never does.
-#include <memory>
+// The simulated bench of --sim runs and of `ldvrig sim-bench`: the simulated stage and belt as real
+// Modbus servers (TCP on loopback, or RTU on a serial line), set up from a sim-bench
+// configuration, and a station configuration that points at them. Only the ldvrig program wires
+// fixtures in; the rig library never does.
+#include <string>
 
-#include "ldvrig/fixtures/sim_belt.hpp"
-#include "ldvrig/fixtures/sim_stage.hpp"
+#include "ldvrig/fixtures/sim_bench_config.hpp"
 #include "ldvrig/rig/station_config.hpp"
 
 namespace ldvrig::app {
 
 class SimulatedBench {
  public:
-  SimulatedBench();
+  explicit SimulatedBench(const fixtures::SimBenchConfig& config = fixtures::SimBenchConfig::defaults());
   const rig::StationConfig& station() const { return station_; }
   fixtures::SimStage& stage() { return stage_; }
   fixtures::SimBelt& belt() { return belt_; }

@@ -2,6 +2,9 @@
 
 #include <cstdio>
 #include <exception>
+#include <functional>
+
+#include <fmt/format.h>
 
 namespace ldvrig::rig {
 
@@ -31,6 +34,14 @@ std::vector<std::string> BenchSession::safe_stop() {
   attempt([&] { belt_.stop(); });
   attempt([&] { stage_.stop(StageAxis::kTilt); });
   attempt([&] { stage_.stop(StageAxis::kRotation); });
+  using namespace std::chrono_literals;
+  const auto show = [](double v) { return fmt::format("{:.4f}", v); };
+  const auto at_rest = [&](const std::function<double()>& speed, double tolerance, const std::string& what) {
+    attempt([&] { wait_until_steady(speed, 0.0, tolerance, 100ms, 10s, what, show, OnInterrupt::kCarryOn); });
+  };
+  at_rest([&] { return belt_.status().speed_mps; }, 0.005, "belt speed (m/s) after the stop");
+  for (StageAxis a : {StageAxis::kTilt, StageAxis::kRotation})
+    at_rest([&] { return stage_.status(a).velocity_rad_s; }, 1e-4, std::string(axis_name(a)) + " velocity (rad/s) after the stop");
   return errors;
 }
 

@@ -36,12 +36,12 @@ bool MappedDevice::flag(const std::string& status, unsigned word, const std::str
 std::chrono::duration<double> wait_until_steady(const std::function<double()>& sample, double target, double tolerance,
                                                 std::chrono::duration<double> window,
                                                 std::chrono::duration<double> timeout, const std::string& what,
-                                                const std::function<std::string(double)>& show) {
+                                                const std::function<std::string(double)>& show, OnInterrupt on_interrupt) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   auto inside_since = clock::time_point::max();
   for (;;) {
-    throw_if_interrupted();
+    if (on_interrupt == OnInterrupt::kAbort) throw_if_interrupted();
     const auto now = clock::now();
     const double value = sample();
     if (std::abs(value - target) <= tolerance) {

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "../nav/test_util.hpp"
+#include "pty_pair.hpp"
 #include "ldvrig/fixtures/sim_belt.hpp"
 #include "ldvrig/fixtures/sim_stage.hpp"
 
@@ -329,4 +330,69 @@ TEST_F(Cli, SimBenchServesUntilSigterm) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   kill(bench.pid, SIGTERM);
   EXPECT_EQ(bench.wait_exit(), 0);
+}
+
+namespace {
+// `ldvrig sim-bench --config` in the background, and the station file it wrote.
+struct SimBenchProcess {
+  SimBenchProcess(const std::string& config_text, const std::filesystem::path& scratch)
+      : config(scratch / "sim-bench.toml"), station(scratch / "station.toml") {
+    std::ofstream(config) << config_text;
+    process = std::make_unique<Spawned>("sim-bench --config " + config.string() + " --write-station " + station.string(), scratch);
+    ready = eventually([&] { return slurp(scratch / "bg-out.txt").find("station:") != std::string::npos; });
+  }
+  ~SimBenchProcess() {
+    kill(process->pid, SIGTERM);
+    process->wait_exit();
+  }
+  std::filesystem::path config, station;
+  std::unique_ptr<Spawned> process;
+  bool ready = false;
+};
+}  // namespace
+
+TEST_F(Cli, SimBenchInjectsTheConfiguredFaultAndTheMoveEndsWithItsCode) {
+  SimBenchProcess bench("[[stage.faults]]\nkind = \"following_error\"\naxis = \"tilt\"\nafter_s = 0.3\n", scratch_.path());
+  ASSERT_TRUE(bench.ready) << slurp(scratch_.path() / "bg-err.txt");
+  EXPECT_THAT(slurp(scratch_.path() / "bg-out.txt"), HasSubstr("stage: will inject following_error on tilt after 0.300 s"));
+  const std::string station = " --station " + bench.station.string();
+  ASSERT_EQ(run_ldvrig("stage home" + station, scratch_.path()).exit_code, 0);  // the homing move starts the clock
+  Result r = run_ldvrig("stage move --tilt-deg 15 --rot-deg 0 --speed-deg-s 5" + station, scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("tilt axis fault (code 1, following error"));
+  r = run_ldvrig("stage status --json" + station, scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["tilt"]["fault_code"].get<int>(), 1);
+  EXPECT_FALSE(nlohmann::json::parse(r.out)["tilt"]["moving"].get<bool>());
+  // Homing resets the fault.
+  r = run_ldvrig("stage home --json" + station, scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(r.out)["tilt"]["fault"].get<bool>());
+}
+
+TEST_F(Cli, SimBenchServesRtuOnAPtyAndTheStationReachesIt) {
+  const ldvrig::test::PtyPair pty(scratch_.path());
+  SimBenchProcess bench("[belt]\ntransport = \"rtu\"\nserial_port = \"" + pty.a().string() + "\"\nclient_serial_port = \"" +
+                            pty.b().string() + "\"\nunit_id = 7\n",
+                        scratch_.path());
+  ASSERT_TRUE(bench.ready) << slurp(scratch_.path() / "bg-err.txt");
+  EXPECT_THAT(slurp(scratch_.path() / "bg-out.txt"), HasSubstr("belt:  rtu " + pty.a().string() + " 115200 N unit 7"));
+  const std::string station = " --station " + bench.station.string();
+  Result r = run_ldvrig("belt run --speed-mps -0.8 --json" + station, scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["speed_mps"].get<double>(), -0.8, 0.01);
+  r = run_ldvrig("belt stop" + station, scratch_.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST_F(Cli, SimBenchRefusesABadConfigurationNamingTheKey) {
+  const auto config = scratch_.path() / "bad.toml";
+  std::ofstream(config) << "[[belt.faults]]\nkind = \"axis_alarm\"\naxis = \"tilt\"\n";
+  Result r = run_ldvrig("sim-bench --config " + config.string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("bad.toml: belt.faults[0].kind: 'axis_alarm' is a fault of the stage"));
+  std::ofstream(config) << "[stage]\ntransport = \"rtu\"\n";
+  r = run_ldvrig("sim-bench --config " + config.string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("bad.toml: stage.serial_port: missing"));
 }

@@ -23,8 +23,9 @@ class BenchSession {
   Belt& belt() { return belt_; }
   const StationConfig& config() const { return config_; }
 
-  // Belt stop, then both axes stop; each step tried even if another failed. Returns the errors
-  // it met (empty when all went through).
+  // Belt stop, then both axes stop, then waits (up to 10 s each, through SIGINT) until the belt
+  // and both axes read still; each step tried even if another failed. Returns the errors it met
+  // (empty when all went through).
   std::vector<std::string> safe_stop();
 
  private:

@@ -38,10 +38,12 @@ class MappedDevice {
 
 // Polls sample() until it stays within tolerance of target for window; returns how long it took
 // to get there, or throws std::runtime_error "<what> did not settle at ...: it reads ...", or
-// Aborted when SIGINT or SIGTERM asked to stop.
+// Aborted when SIGINT or SIGTERM asked to stop (unless the wait is part of stopping).
+enum class OnInterrupt { kAbort, kCarryOn };
 std::chrono::duration<double> wait_until_steady(const std::function<double()>& sample, double target, double tolerance,
                                                 std::chrono::duration<double> window,
                                                 std::chrono::duration<double> timeout, const std::string& what,
-                                                const std::function<std::string(double)>& show);
+                                                const std::function<std::string(double)>& show,
+                                                OnInterrupt on_interrupt = OnInterrupt::kAbort);
 
 }  // namespace ldvrig::rig
