@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git time python3
   clang libclang-rt-14-dev
   libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtomlplusplus-dev
-  libmodbus-dev mbpoll
+  libmodbus-dev mbpoll socat
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
