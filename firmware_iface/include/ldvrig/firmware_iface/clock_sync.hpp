@@ -1,0 +1,37 @@
+#pragma once
+// Maps the LDV's microsecond clock onto the host's monotonic clock, online. The device clock wraps
+// every 2^32 us and runs fast or slow by some ppm; a frame reaches the host later than the device
+// stamped it, by a latency that is never negative. So the offset follows the lower envelope of
+// (host arrival - device time): per second of device time the smallest value, and a straight line
+// fitted through the last minute of those minima gives offset and drift.
+#include <cstdint>
+#include <deque>
+
+namespace ldvrig::firmware_iface {
+
+class ClockSync {
+ public:
+  // The frame stamped device_us was in hand on the host at host_s (monotonic seconds).
+  void observe(std::uint32_t device_us, double host_s);
+  // Host monotonic seconds at which the device stamped device_us (near the latest observed).
+  double to_host(std::uint32_t device_us) const;
+  double drift_ppm() const { return slope_ * 1e6; }
+  bool synced() const { return observed_; }
+
+ private:
+  double device_seconds(std::uint32_t device_us) const;  // unwrapped against the latest
+  void refit();
+
+  struct Minimum {
+    double device_s, lag_s;  // lag: host - device, relative to the first sample
+  };
+  bool observed_ = false;
+  std::uint64_t latest_us_ = 0;  // unwrapped
+  double device0_s_ = 0.0, host0_s_ = 0.0;
+  double window_start_s_ = 0.0;
+  Minimum window_min_{0.0, 0.0};
+  std::deque<Minimum> minima_;  // of closed windows, the last minute
+  double offset_ = 0.0, slope_ = 0.0;
+};
+
+}  // namespace ldvrig::firmware_iface

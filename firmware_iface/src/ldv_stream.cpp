@@ -1,0 +1,116 @@
+#include "ldvrig/firmware_iface/ldv_stream.hpp"
+
+#include <libusb.h>
+#include <readerwriterqueue/readerwriterqueue.h>
+
+#include <chrono>
+
+namespace ldvrig::firmware_iface {
+
+namespace {
+double monotonic_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+}  // namespace
+
+struct LdvStream::Queue {
+  explicit Queue(std::size_t n) : frames(n) {}
+  moodycamel::ReaderWriterQueue<TimedFrame> frames;
+};
+
+LdvStream::LdvStream(LdvDevice& device, const StreamConfig& config)
+    : device_(device), config_(config), queue_(std::make_unique<Queue>(config.queue_frames)) {
+  last_data_s_ = monotonic_s();
+  for (int i = 0; i < config_.transfers; ++i) {
+    buffers_.emplace_back(static_cast<std::size_t>(config_.transfer_bytes));
+    libusb_transfer* t = libusb_alloc_transfer(0);
+    if (t == nullptr) throw UsbError(device_.describe() + ": cannot allocate a transfer");
+    libusb_fill_bulk_transfer(t, device_.handle(), kStreamEndpoint, buffers_.back().data(), config_.transfer_bytes, &on_transfer,
+                              this, config_.transfer_timeout_ms);
+    transfers_.push_back(t);
+  }
+  for (libusb_transfer* t : transfers_) {
+    if (const int r = libusb_submit_transfer(t); r != 0) {
+      fail("cannot submit a bulk transfer: " + std::string(libusb_error_name(r)));
+      break;
+    }
+    ++in_flight_;
+  }
+  thread_ = std::thread([this] { run_events(); });
+}
+
+LdvStream::~LdvStream() {
+  stopping_ = true;
+  for (libusb_transfer* t : transfers_) libusb_cancel_transfer(t);  // those not in flight answer NOT_FOUND
+  thread_.join();
+  for (libusb_transfer* t : transfers_) libusb_free_transfer(t);
+}
+
+void LdvStream::run_events() {
+  timeval tv{0, 50000};
+  while (in_flight_ > 0) libusb_handle_events_timeout_completed(device_.context(), &tv, nullptr);
+  ended_ = true;
+}
+
+void LdvStream::on_transfer(libusb_transfer* t) { static_cast<LdvStream*>(t->user_data)->handle(t); }
+
+void LdvStream::fail(const std::string& why) {
+  const std::lock_guard lock(stats_mutex_);
+  if (!error_) error_ = device_.describe() + ": " + why;
+  stopping_ = true;
+}
+
+void LdvStream::handle(libusb_transfer* t) {
+  const double now = monotonic_s();
+  if (t->actual_length > 0) {
+    last_data_s_ = now;
+    decoded_.clear();
+    try {
+      decoder_.feed({t->buffer, static_cast<std::size_t>(t->actual_length)}, decoded_);
+    } catch (const ProtocolError& e) {
+      fail(e.what());
+    }
+    // The newest frame of a transfer left the device last: its arrival bounds the clock offset.
+    if (!decoded_.empty()) clock_.observe(decoded_.back().device_time_us, now);
+    std::uint64_t overflow = 0;
+    for (const Frame& f : decoded_)
+      if (!queue_->frames.try_enqueue({f, clock_.to_host(f.device_time_us)})) ++overflow;
+    const std::lock_guard lock(stats_mutex_);
+    stats_.decoder = decoder_.counters();
+    stats_.overflow += overflow;
+    stats_.transfers += 1;
+    stats_.bytes += static_cast<std::uint64_t>(t->actual_length);
+    stats_.drift_ppm = clock_.drift_ppm();
+  }
+  switch (t->status) {
+    case LIBUSB_TRANSFER_COMPLETED: break;
+    case LIBUSB_TRANSFER_TIMED_OUT:
+      if (now - last_data_s_ > config_.silence_timeout_s)
+        fail("timeout: no data for " + std::to_string(now - last_data_s_).substr(0, 4) + " s");
+      break;
+    case LIBUSB_TRANSFER_STALL: {
+      const int r = libusb_clear_halt(device_.handle(), kStreamEndpoint);
+      if (r != 0) fail("endpoint 0x81 stalled and could not be cleared: " + std::string(libusb_error_name(r)));
+      const std::lock_guard lock(stats_mutex_);
+      ++stats_.stalls;
+      break;
+    }
+    case LIBUSB_TRANSFER_NO_DEVICE: fail("the LDV was disconnected"); break;
+    case LIBUSB_TRANSFER_CANCELLED: break;
+    default: fail("bulk transfer failed (libusb status " + std::to_string(static_cast<int>(t->status)) + ")");
+  }
+  if (!stopping_ && libusb_submit_transfer(t) == 0) return;
+  --in_flight_;
+}
+
+bool LdvStream::pop(TimedFrame& out) { return queue_->frames.try_dequeue(out); }
+
+std::optional<std::string> LdvStream::error() const {
+  const std::lock_guard lock(stats_mutex_);
+  return error_;
+}
+
+StreamStats LdvStream::stats() const {
+  const std::lock_guard lock(stats_mutex_);
+  return stats_;
+}
+
+}  // namespace ldvrig::firmware_iface

@@ -1,0 +1,208 @@
+// The host driver against the emulated LDV, through the real libusb code path under umockdev.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <set>
+
+#include "ldvrig/firmware_iface/ldv_device.hpp"
+#include "ldvrig/nav/ldv_model.hpp"
+#include "usb_fixture.hpp"
+
+using namespace ldvrig::firmware_iface;
+using ldvrig::test::collect;
+using ldvrig::test::UsbBench;
+using ::testing::HasSubstr;
+
+namespace {
+
+// Every sequence number 0..n-1 exactly once, in order.
+void expect_every_sequence_once(const std::vector<TimedFrame>& frames, std::size_t n) {
+  ASSERT_EQ(frames.size(), n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (frames[i].frame.sequence != i) FAIL() << "frame " << i << " has sequence " << frames[i].frame.sequence;
+}
+
+}  // namespace
+
+TEST(LdvUsb, EnumeratesAndIdentifies) {
+  UsbBench bench;
+  const std::vector<LdvListing> ldvs = list_ldvs(bench.usb);
+  ASSERT_EQ(ldvs.size(), 1u);
+  EXPECT_EQ(ldvs[0].serial, "LDV-SIM-0001");
+  EXPECT_EQ(ldvs[0].product, "ldvrig emulated 2D LDV");
+  LdvDevice ldv(bench.usb);
+  EXPECT_EQ(ldv.identity().serial, "LDV-SIM-0001");
+  EXPECT_EQ(ldv.identity().protocol_major, 1);
+  EXPECT_FLOAT_EQ(ldv.identity().wavelength_nm, 532.0f);
+  EXPECT_FLOAT_EQ(ldv.identity().design_inclination_deg, 70.0f);
+  EXPECT_EQ(ldv.identity().frequency_lsb_mhz, 1000u);
+  EXPECT_THAT(ldv.describe(), HasSubstr("LDV LDV-SIM-0001 (bus 1 address 2)"));
+  EXPECT_FALSE(ldv.status().streaming);
+}
+
+TEST(LdvUsb, AnotherSerialIsAClearError) {
+  UsbBench bench;
+  EXPECT_THAT([&] { LdvDevice ldv(bench.usb, std::string("LDV-0042")); },
+              ::testing::ThrowsMessage<UsbError>(HasSubstr("no LDV (USB 1209:0001) with serial LDV-0042; found: LDV-SIM-0001")));
+}
+
+TEST(LdvUsb, AnUnknownProtocolVersionIsRefused) {
+  UsbBench bench;
+  bench.ldv.speak_protocol(2);
+  EXPECT_THAT([&] { LdvDevice ldv(bench.usb); },
+              ::testing::ThrowsMessage<ProtocolError>(HasSubstr("the LDV speaks protocol 2.0; this ldvrig speaks 1.x")));
+}
+
+TEST(LdvUsb, ARateTheDeviceCannotDoIsRefused) {
+  UsbBench bench;
+  LdvDevice ldv(bench.usb);
+  EXPECT_THAT([&] { ldv.set_rate(80000); }, ::testing::ThrowsMessage<UsbError>(HasSubstr("set rate: LIBUSB_ERROR_PIPE")));
+}
+
+class LosslessCapture : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(LosslessCapture, EverySequenceNumberOnceAndTheSpeedsOfTheModel) {
+  const unsigned rate = GetParam();
+  UsbBench bench;
+  LdvDevice ldv(bench.usb);
+  ldv.set_rate(rate);
+  LdvStream stream(ldv);
+  ldv.start_stream();
+  const std::size_t n = 2 * rate;  // two seconds
+  const std::vector<TimedFrame> frames = collect(stream, n);
+  ldv.stop_stream();
+  expect_every_sequence_once(frames, n);
+  const StreamStats s = stream.stats();
+  EXPECT_EQ(s.decoder.crc_errors, 0u);
+  EXPECT_EQ(s.decoder.gaps, 0u);
+  EXPECT_EQ(s.overflow, 0u);
+  // The speeds are the nav model's at 1.5 m/s with the DUT's inclinations (noise 2e-4 m/s).
+  const ldvrig::nav::LdvModel truth({0.0, 0.01, -0.005, 0.0});
+  const auto expected = truth.probe_speeds(ldvrig::nav::Vec3(0.0, 1.5, 0.0));
+  double sum1 = 0, sum2 = 0;
+  for (const TimedFrame& f : frames) {
+    sum1 += ldvrig::nav::speed_from_doppler(f.frame.doppler1_hz());
+    sum2 += ldvrig::nav::speed_from_doppler(f.frame.doppler2_hz());
+  }
+  EXPECT_NEAR(sum1 / static_cast<double>(n), expected.v1, 1e-4);
+  EXPECT_NEAR(sum2 / static_cast<double>(n), expected.v2, 1e-4);
+}
+
+INSTANTIATE_TEST_SUITE_P(LdvUsb, LosslessCapture, ::testing::Values(100u, 1000u, 10000u));
+
+TEST(LdvUsb, DeviceTimeMapsOntoHostTimeAcrossTheClockWrap) {
+  UsbBench bench;  // the device clock wraps 1 s into the capture and runs 40 ppm fast
+  LdvDevice ldv(bench.usb);
+  ldv.set_rate(1000);
+  LdvStream stream(ldv);
+  ldv.start_stream();
+  const std::vector<TimedFrame> frames = collect(stream, 3000);
+  ASSERT_EQ(frames.size(), 3000u);
+  double worst = 0.0;
+  for (std::size_t i = 1000; i < frames.size(); ++i)  // after the first second's minima
+    worst = std::max(worst, std::abs(frames[i].host_time_s - bench.ldv.true_time_of(frames[i].frame.sequence)));
+  EXPECT_LT(worst, 0.003);  // a few ms: the latency floor of the emulated link
+  EXPECT_GT(frames.back().host_time_s - frames.front().host_time_s, 2.9);
+}
+
+TEST(LdvUsb, CorruptedFramesAreCountedAndSkippedWithoutLosingTheirNeighbours) {
+  UsbBench bench;
+  LdvDevice ldv(bench.usb);
+  ldv.set_rate(1000);
+  LdvStream stream(ldv);
+  ldv.start_stream();
+  collect(stream, 100);
+  bench.ldv.corrupt_next_frames(3);
+  const std::vector<TimedFrame> frames = collect(stream, 500);
+  const StreamStats s = stream.stats();
+  EXPECT_EQ(s.decoder.crc_errors, 3u);
+  EXPECT_EQ(s.decoder.missing, 3u);
+  EXPECT_EQ(s.decoder.gaps, 1u);
+  // Every frame around them is there, in order.
+  std::set<std::uint32_t> seen;
+  for (const TimedFrame& f : frames) seen.insert(f.frame.sequence);
+  const std::uint32_t first = frames.front().frame.sequence, last = frames.back().frame.sequence;
+  EXPECT_EQ(seen.size(), last - first + 1 - 3);
+}
+
+TEST(LdvUsb, DroppedFramesAreReportedAsAGap) {
+  UsbBench bench;
+  LdvDevice ldv(bench.usb);
+  ldv.set_rate(1000);
+  LdvStream stream(ldv);
+  ldv.start_stream();
+  collect(stream, 100);
+  bench.ldv.drop_next_frames(5);
+  collect(stream, 300);
+  const StreamStats s = stream.stats();
+  EXPECT_EQ(s.decoder.gaps, 1u);
+  EXPECT_EQ(s.decoder.missing, 5u);
+  EXPECT_EQ(s.decoder.crc_errors, 0u);
+}
+
+TEST(LdvUsb, AStalledEndpointIsClearedAndNothingIsLost) {
+  UsbBench bench;
+  LdvDevice ldv(bench.usb);
+  ldv.set_rate(1000);
+  LdvStream stream(ldv);
+  ldv.start_stream();
+  const auto before = collect(stream, 200);
+  bench.ldv.stall_next_transfer();
+  auto after = collect(stream, 800);
+  std::vector<TimedFrame> all = before;
+  all.insert(all.end(), after.begin(), after.end());
+  expect_every_sequence_once(all, 1000);
+  EXPECT_EQ(stream.stats().stalls, 1u);
+  EXPECT_FALSE(stream.error());
+}
+
+TEST(LdvUsb, AnUnplugEndsTheStreamWithAClearErrorAndKeepsEveryFrame) {
+  UsbBench bench;
+  LdvDevice ldv(bench.usb);
+  ldv.set_rate(1000);
+  LdvStream stream(ldv);
+  ldv.start_stream();
+  auto frames = collect(stream, 500);
+  bench.ldv.unplug();
+  const auto rest = collect(stream, 100000, std::chrono::seconds(10));
+  frames.insert(frames.end(), rest.begin(), rest.end());
+  EXPECT_TRUE(stream.ended());
+  ASSERT_TRUE(stream.error());
+  EXPECT_THAT(*stream.error(), HasSubstr("LDV LDV-SIM-0001 (bus 1 address 2): the LDV was disconnected"));
+  expect_every_sequence_once(frames, frames.size());  // what came, came whole and in order
+  EXPECT_GE(frames.size(), 500u);
+}
+
+TEST(LdvUsb, ASilentDeviceEndsTheStreamWithATimeout) {
+  UsbBench bench;
+  LdvDevice ldv(bench.usb);
+  ldv.set_rate(100);
+  StreamConfig config;
+  config.transfer_timeout_ms = 200;
+  config.silence_timeout_s = 0.5;
+  LdvStream stream(ldv, config);
+  ldv.start_stream();
+  collect(stream, 20);
+  bench.ldv.go_silent();
+  collect(stream, 100000, std::chrono::seconds(10));
+  ASSERT_TRUE(stream.error());
+  EXPECT_THAT(*stream.error(), HasSubstr("timeout: no data for"));
+}
+
+TEST(LdvUsb, TheTestPatternCarriesTheSequence) {
+  UsbBench bench;
+  LdvDevice ldv(bench.usb);
+  ldv.set_test_pattern(true);
+  LdvStream stream(ldv);
+  ldv.start_stream();
+  const auto frames = collect(stream, 50);
+  ASSERT_EQ(frames.size(), 50u);
+  for (const TimedFrame& f : frames) {
+    EXPECT_EQ(f.frame.doppler1, static_cast<std::int32_t>(f.frame.sequence));
+    EXPECT_EQ(f.frame.doppler2, -static_cast<std::int32_t>(f.frame.sequence));
+    EXPECT_TRUE(f.frame.flags & kTestPattern);
+  }
+  EXPECT_TRUE(ldv.status().test_pattern);
+}
