@@ -13,6 +13,7 @@ add_library(ldvrig_rig
   src/heartbeat.cpp
   src/interrupt.cpp
   src/json_file.cpp
+  src/ldv_capture.cpp
   src/mapped_device.cpp
   src/modbus_link.cpp
   src/nav_outputs.cpp
@@ -21,11 +22,12 @@ add_library(ldvrig_rig
   src/station_config.cpp
 )
 target_include_directories(ldvrig_rig PUBLIC include ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(ldvrig_rig PUBLIC ldvrig_nav ldvrig_registers nlohmann_json::nlohmann_json fmt::fmt PRIVATE PkgConfig::LIBMODBUS tomlplusplus::tomlplusplus)
+target_link_libraries(ldvrig_rig PUBLIC ldvrig_nav ldvrig_registers ldvrig_firmware_host nlohmann_json::nlohmann_json fmt::fmt PRIVATE PkgConfig::LIBMODBUS tomlplusplus::tomlplusplus)
 
 add_executable(ldvrig
   app/bench_commands.cpp
   app/calibrate_command.cpp
+  app/ldv_commands.cpp
   app/main.cpp
   app/nav_commands.cpp
   app/paper_command.cpp
@@ -33,4 +35,4 @@ add_executable(ldvrig
   app/sim_drive_command.cpp
   app/simulated_bench.cpp
 )
-target_link_libraries(ldvrig PRIVATE ldvrig_rig ldvrig_fixtures CLI11::CLI11)
+target_link_libraries(ldvrig PRIVATE ldvrig_rig ldvrig_fixtures ldvrig_emulated_ldv CLI11::CLI11)

@@ -7,6 +7,7 @@ namespace ldvrig::firmware_iface {
 namespace {
 constexpr double kWindowS = 1.0;
 constexpr std::size_t kWindows = 60;
+constexpr double kMinimumFitSpanS = 10.0;
 }  // namespace
 
 double ClockSync::device_seconds(std::uint32_t device_us) const {
@@ -42,25 +43,25 @@ void ClockSync::observe(std::uint32_t device_us, double host_s) {
 }
 
 void ClockSync::refit() {
-  // Least squares through the closed windows' minima and the current one's.
-  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const auto add = [&](const Minimum& m) {
-    n += 1;
-    sx += m.device_s;
-    sy += m.lag_s;
-    sxx += m.device_s * m.device_s;
-    sxy += m.device_s * m.lag_s;
-  };
-  for (const Minimum& m : minima_) add(m);
-  add(window_min_);
-  const double denominator = n * sxx - sx * sx;
-  if (n < 2 || denominator <= 1e-12) {
+  // Least squares through the minima of the closed windows (an open window's minimum is not one yet).
+  const double span = minima_.empty() ? 0.0 : minima_.back().device_s - minima_.front().device_s;
+  if (span < kMinimumFitSpanS) {
+    fitted_ = false;
     slope_ = 0.0;
     offset_ = window_min_.lag_s;
     for (const Minimum& m : minima_) offset_ = std::min(offset_, m.lag_s);
     return;
   }
-  slope_ = (n * sxy - sx * sy) / denominator;
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const Minimum& m : minima_) {
+    n += 1;
+    sx += m.device_s;
+    sy += m.lag_s;
+    sxx += m.device_s * m.device_s;
+    sxy += m.device_s * m.lag_s;
+  }
+  fitted_ = true;
+  slope_ = (n * sxy - sx * sy) / (n * sxx - sx * sx);
   offset_ = (sy - slope_ * sx) / n;
 }
 

@@ -29,6 +29,7 @@ void add_paper_command(CLI::App& app, const GlobalOptions& global);
 void add_stage_command(CLI::App& app, const GlobalOptions& global);
 void add_belt_command(CLI::App& app, const GlobalOptions& global);
 void add_sim_bench_command(CLI::App& app, const GlobalOptions& global);
+void add_ldv_command(CLI::App& app, const GlobalOptions& global);
 
 // Writes a simulated drive folder (CSV files and drive.json); returns drive.json's content.
 nlohmann::json run_sim_drive(const nav::ScenarioConfig& config, const std::filesystem::path& out,

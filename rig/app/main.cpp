@@ -1,20 +1,52 @@
 // ldvrig: the bench and navigation toolkit of the 2D laser Doppler velocimeter.
 // Exit codes: 0 pass (or done), 1 fail, 2 error (could not complete), 3 aborted.
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 
 #include "commands.hpp"
 #include "ldvrig/rig/interrupt.hpp"
 #include "ldvrig/version.hpp"
 
+namespace {
+
+// An emulated LDV (--sim of the ldv commands) needs umockdev's preload in the process: run ldvrig
+// again under umockdev-wrapper, once (LDVRIG_UNDER_UMOCKDEV marks the second run).
+void run_under_umockdev_if_emulating_usb(int argc, char** argv) {
+  if (std::getenv("LDVRIG_UNDER_UMOCKDEV") != nullptr) return;
+  bool usb = false, sim = false;
+  for (int i = 1; i < argc; ++i) {
+    usb = usb || std::strcmp(argv[i], "ldv") == 0;
+    sim = sim || std::strcmp(argv[i], "--sim") == 0;
+  }
+  if (!usb || !sim) return;
+  setenv("LDVRIG_UNDER_UMOCKDEV", "1", 1);
+  char self[4096] = {};
+  if (readlink("/proc/self/exe", self, sizeof self - 1) <= 0) std::snprintf(self, sizeof self, "%s", argv[0]);
+  std::vector<char*> args{const_cast<char*>("umockdev-wrapper"), self};
+  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  execvp(args[0], args.data());
+  std::fprintf(stderr, "ldvrig: error: --sim emulates the LDV under umockdev, but umockdev-wrapper cannot be run (%s): "
+               "install Debian's umockdev (scripts/install-deps.sh)\n", std::strerror(errno));
+  std::exit(2);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  run_under_umockdev_if_emulating_usb(argc, argv);
   ldvrig::app::GlobalOptions global;
   for (int i = 0; i < argc; ++i) global.command_line += (i ? " " : "") + std::string(argv[i]);
 
   CLI::App app{
       "ldvrig: hardware-in-the-loop bench and navigation toolkit for a 2D laser Doppler velocimeter.\n"
       "Simulates drives; pure inertial navigation, the DGPS-aided Kalman calibration of the LDV and dead\n"
-      "reckoning after Wang Qi et al. (2018); drives the bench's stage and belt over Modbus, real or simulated.\n"
+      "reckoning after Wang Qi et al. (2018); drives the bench's stage and belt over Modbus and captures the LDV over\n"
+      "USB, real or simulated.\n"
       "Exit codes: 0 done or pass, 1 fail, 2 error, 3 aborted."};
   app.set_version_flag("--version", std::string(ldvrig::kVersion) + " (" + ldvrig::kGitCommit +
                                         (ldvrig::kGitDirty ? ", dirty" : "") + ")");
@@ -29,6 +61,7 @@ int main(int argc, char** argv) {
   ldvrig::app::add_stage_command(app, global);
   ldvrig::app::add_belt_command(app, global);
   ldvrig::app::add_sim_bench_command(app, global);
+  ldvrig::app::add_ldv_command(app, global);
 
   ldvrig::rig::install_interrupt_handlers();
   try {

@@ -107,6 +107,19 @@ TEST(LdvUsb, DeviceTimeMapsOntoHostTimeAcrossTheClockWrap) {
   EXPECT_GT(frames.back().host_time_s - frames.front().host_time_s, 2.9);
 }
 
+TEST(LdvUsb, TheDeviceClockDriftIsEstimatedOnline) {
+  UsbBench bench;  // its crystal runs 40 ppm fast
+  LdvDevice ldv(bench.usb);
+  ldv.set_rate(100);
+  LdvStream stream(ldv);
+  EXPECT_FALSE(stream.stats().drift_ppm);
+  ldv.start_stream();
+  const std::vector<TimedFrame> frames = collect(stream, 1250);  // 12.5 s
+  ASSERT_EQ(frames.size(), 1250u);
+  ASSERT_TRUE(stream.stats().drift_ppm);
+  EXPECT_NEAR(*stream.stats().drift_ppm, 40.0, 10.0);
+}
+
 TEST(LdvUsb, CorruptedFramesAreCountedAndSkippedWithoutLosingTheirNeighbours) {
   UsbBench bench;
   LdvDevice ldv(bench.usb);

@@ -3,9 +3,12 @@
 // every 2^32 us and runs fast or slow by some ppm; a frame reaches the host later than the device
 // stamped it, by a latency that is never negative. So the offset follows the lower envelope of
 // (host arrival - device time): per second of device time the smallest value, and a straight line
-// fitted through the last minute of those minima gives offset and drift.
+// fitted through the last minute of those minima gives offset and drift. Over less than 10 s the
+// latency's jitter would swamp the drift (0.1 ms in 1 s is 100 ppm): until then the offset alone
+// is followed and the drift is unknown.
 #include <cstdint>
 #include <deque>
+#include <optional>
 
 namespace ldvrig::firmware_iface {
 
@@ -15,7 +18,10 @@ class ClockSync {
   void observe(std::uint32_t device_us, double host_s);
   // Host monotonic seconds at which the device stamped device_us (near the latest observed).
   double to_host(std::uint32_t device_us) const;
-  double drift_ppm() const { return slope_ * 1e6; }
+  // How much faster the device clock runs than the host's (ppm), once 10 s of minima allow a fit.
+  std::optional<double> drift_ppm() const {
+    return fitted_ ? std::optional<double>((1.0 / (1.0 + slope_) - 1.0) * 1e6) : std::nullopt;
+  }
   bool synced() const { return observed_; }
 
  private:
@@ -32,6 +38,7 @@ class ClockSync {
   Minimum window_min_{0.0, 0.0};
   std::deque<Minimum> minima_;  // of closed windows, the last minute
   double offset_ = 0.0, slope_ = 0.0;
+  bool fitted_ = false;
 };
 
 }  // namespace ldvrig::firmware_iface

@@ -44,7 +44,7 @@ struct StreamStats {
   std::uint64_t transfers = 0;  // completed with data
   std::uint64_t bytes = 0;
   std::uint64_t stalls = 0;     // cleared and resumed
-  double drift_ppm = 0.0;       // of the device clock against the host's
+  std::optional<double> drift_ppm;  // of the device clock against the host's, once known (10 s)
 };
 
 class LdvStream {

@@ -1,6 +1,6 @@
 #pragma once
 // A progress bar on stderr for long work. On a terminal it redraws one line in place; in a log
-// (CI, a pipe) it prints a line at every tenth, so logs stay short.
+// (CI, a pipe) it prints a line at every tenth, so logs stay short. A detail string rides along.
 #include <chrono>
 #include <string>
 
@@ -10,11 +10,12 @@ class ProgressBar {
  public:
   explicit ProgressBar(std::string label, bool enabled = true);
   ~ProgressBar();
-  void update(double fraction);
+  // detail follows the bar ("9,998 Hz  frames 32,001  CRC errors 0  gaps 0").
+  void update(double fraction, const std::string& detail = "");
   void finish();
 
  private:
-  std::string label_;
+  std::string label_, detail_;
   bool enabled_;
   bool tty_;
   bool finished_ = false;

@@ -1,0 +1,168 @@
+// ldvrig ldv list|info|capture: the LDV over USB, real or emulated (--sim: an emulated LDV under
+// umockdev, in-process; main() re-runs ldvrig under umockdev-wrapper for it).
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <numbers>
+#include <thread>
+
+#include "commands.hpp"
+#include "ldvrig/firmware_iface/ldv_device.hpp"
+#include "ldvrig/fixtures/emulated_ldv.hpp"
+#include "ldvrig/rig/ldv_capture.hpp"
+#include "ldvrig/rig/progress_bar.hpp"
+
+namespace ldvrig::app {
+
+namespace {
+namespace fw = firmware_iface;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct LdvArgs {
+  std::optional<std::string> serial;
+  bool sim = false;
+  bool json = false;
+  double belt_mps = 1.0, tilt_deg = 0.0, rot_deg = 0.0;
+  double dtheta1_deg = 0.0, dtheta2_deg = 0.0, scale = 0.0;
+  std::optional<double> unplug_after_s;
+};
+
+void add_ldv_options(CLI::App* cmd, LdvArgs& a) {
+  cmd->add_option("--serial", a.serial, "The LDV with this serial number (default: the first found)");
+  cmd->add_flag("--sim", a.sim, "Against an emulated LDV (umockdev, in-process) instead of the USB bus");
+  cmd->add_flag("--json", a.json, "Print the result as JSON, for machines");
+  cmd->add_option("--sim-belt-mps", a.belt_mps, "--sim: belt speed under the emulated LDV")->capture_default_str();
+  cmd->add_option("--sim-tilt-deg", a.tilt_deg, "--sim: stage tilt")->capture_default_str();
+  cmd->add_option("--sim-rot-deg", a.rot_deg, "--sim: stage rotation")->capture_default_str();
+  cmd->add_option("--sim-dut-dtheta1-deg", a.dtheta1_deg, "--sim: the DUT's true theta_1 - theta_d")->capture_default_str();
+  cmd->add_option("--sim-dut-dtheta2-deg", a.dtheta2_deg, "--sim: the DUT's true theta_2 - theta_d")->capture_default_str();
+  cmd->add_option("--sim-dut-scale", a.scale, "--sim: the DUT's true scale error")->capture_default_str();
+}
+
+// The emulated LDV of --sim, over a steady bench pose.
+std::unique_ptr<fixtures::EmulatedLdv> emulated(const LdvArgs& a) {
+  if (!a.sim) return nullptr;
+  fixtures::LdvDut dut;
+  dut.dtheta1_rad = a.dtheta1_deg * kDeg;
+  dut.dtheta2_rad = a.dtheta2_deg * kDeg;
+  dut.scale = a.scale;
+  const nav::BenchPose pose{a.belt_mps, a.tilt_deg * kDeg, a.rot_deg * kDeg};
+  return std::make_unique<fixtures::EmulatedLdv>(dut, [pose](double) { return pose; });
+}
+
+nlohmann::json identity_json(const fw::Identity& id) {
+  return {{"serial", id.serial},
+          {"firmware_version", id.firmware_version},
+          {"hardware_revision", id.hardware_revision},
+          {"protocol", fmt::format("{}.{}", id.protocol_major, id.protocol_minor)},
+          {"wavelength_nm", id.wavelength_nm},
+          {"design_inclination_deg", id.design_inclination_deg},
+          {"factory_dtheta1_deg", id.factory_dtheta1_deg},
+          {"factory_dtheta2_deg", id.factory_dtheta2_deg},
+          {"factory_scale", id.factory_scale},
+          {"max_rate_hz", id.max_rate_hz},
+          {"frequency_resolution_hz", id.frequency_lsb_mhz * 1e-3}};
+}
+
+}  // namespace
+
+void add_ldv_command(CLI::App& app, const GlobalOptions& global) {
+  CLI::App* ldv = app.add_subcommand("ldv", "The LDV over USB: list, info, capture (--sim: an emulated LDV under umockdev)");
+  ldv->require_subcommand(1);
+
+  auto la = std::make_shared<LdvArgs>();
+  CLI::App* list = ldv->add_subcommand("list", "List the LDVs on the USB buses (VID:PID 1209:0001) with their serial numbers");
+  list->add_flag("--sim", la->sim, "Against an emulated LDV");
+  list->add_flag("--json", la->json, "Print the result as JSON");
+  list->callback([la] {
+    const auto sim = emulated(*la);
+    fw::UsbContext usb;
+    const std::vector<fw::LdvListing> ldvs = fw::list_ldvs(usb);
+    if (la->json) {
+      nlohmann::json j = nlohmann::json::array();
+      for (const auto& l : ldvs) j.push_back({{"bus", l.bus}, {"address", l.address}, {"serial", l.serial}, {"product", l.product}});
+      fmt::print("{}\n", j.dump(2));
+      return;
+    }
+    if (ldvs.empty()) fmt::print("no LDV found (USB {:04x}:{:04x})\n", fw::kVendorId, fw::kProductId);
+    for (const auto& l : ldvs) fmt::print("bus {:03d} address {:03d}  serial {}  {}\n", l.bus, l.address, l.serial, l.product);
+  });
+
+  auto ia = std::make_shared<LdvArgs>();
+  CLI::App* info = ldv->add_subcommand("info", "Identify an LDV: serial, firmware, wavelength, design inclination, its factory\n"
+                                               "calibration, and its status and counters");
+  add_ldv_options(info, *ia);
+  info->callback([ia] {
+    const auto sim = emulated(*ia);
+    fw::UsbContext usb;
+    fw::LdvDevice dev(usb, ia->serial);
+    const fw::Identity& id = dev.identity();
+    const fw::DeviceStatus s = dev.status();
+    nlohmann::json j = identity_json(id);
+    j["status"] = {{"streaming", s.streaming}, {"rate_hz", s.rate_hz}, {"frames_sent", s.frames_sent},
+                   {"frames_dropped", s.frames_dropped}, {"temperature_c", s.temperature_c}, {"uptime_ms", s.uptime_ms}};
+    if (ia->json) {
+      fmt::print("{}\n", j.dump(2));
+      return;
+    }
+    fmt::print("{}\n", dev.describe());
+    for (const auto& [k, v] : j.items())
+      if (k != "status") fmt::print("  {:<24} {}\n", k, v.dump());
+    for (const auto& [k, v] : j["status"].items()) fmt::print("  status.{:<17} {}\n", k, v.dump());
+  });
+
+  auto ca = std::make_shared<LdvArgs>();
+  auto request = std::make_shared<rig::CaptureRequest>();
+  CLI::App* capture = ldv->add_subcommand(
+      "capture", "Capture --seconds of frames at --rate-hz into --out (the drive format's ldv.csv: t on the host's\n"
+                 "monotonic clock, v1, v2 in m/s, valid; then quality1, quality2, flags, sequence). A live line shows\n"
+                 "rate, frames, CRC errors and gaps; the summary counts gaps, CRC errors and overflow. A capture that\n"
+                 "ends early (unplug, timeout) keeps what it got and exits 2.");
+  add_ldv_options(capture, *ca);
+  capture->add_option("--seconds", request->seconds, "Duration")->required()->check(CLI::PositiveNumber);
+  capture->add_option("--rate-hz", request->rate_hz, "Output rate of the LDV")->required()->check(CLI::Range(1, 50000));
+  capture->add_option("--out", request->out, "Output file (CSV)")->required();
+  capture->add_option("--sim-unplug-after-s", ca->unplug_after_s, "--sim: unplug the emulated LDV this long into the capture");
+  capture->callback([ca, request, &global] {
+    const auto sim = emulated(*ca);
+    fw::UsbContext usb;
+    fw::LdvDevice dev(usb, ca->serial);
+    std::atomic<bool> done{false};
+    std::thread unplugger;
+    if (sim && ca->unplug_after_s) {
+      unplugger = std::thread([&] {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(*ca->unplug_after_s);
+        while (!done && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        if (!done) sim->unplug();
+      });
+    }
+    struct Join {
+      std::atomic<bool>& done;
+      std::thread& t;
+      ~Join() {
+        done = true;
+        if (t.joinable()) t.join();
+      }
+    } join{done, unplugger};
+    rig::ProgressBar bar("capture " + dev.identity().serial, !global.quiet);
+    const rig::CaptureResult r =
+        rig::capture_ldv(dev, *request, [&](double fraction, const std::string& figures) { bar.update(fraction, figures); });
+    if (!r.error) bar.finish();
+    if (ca->json) {
+      const auto& d = r.stream.decoder;
+      fmt::print("{}\n", nlohmann::json{{"out", request->out.string()}, {"frames", r.frames}, {"expected", r.expected},
+                                        {"seconds", r.wall_s}, {"gaps", d.gaps}, {"missing", d.missing},
+                                        {"crc_errors", d.crc_errors}, {"overflow", r.stream.overflow},
+                                        {"stalls", r.stream.stalls},
+                                        {"drift_ppm", r.stream.drift_ppm ? nlohmann::json(*r.stream.drift_ppm) : nlohmann::json(nullptr)},
+                                        {"error", r.error ? nlohmann::json(*r.error) : nlohmann::json(nullptr)}}
+                             .dump(2));
+    } else {
+      fmt::print("{}: {}\n", request->out.string(), r.summary());
+    }
+    if (r.error) throw std::runtime_error(*r.error + "; the " + std::to_string(r.frames) + " frames received are in " + request->out.string());
+  });
+}
+
+}  // namespace ldvrig::app
