@@ -37,6 +37,10 @@ if(LDVRIG_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
+add_executable(firmware_tests firmware/clock_sync_test.cpp firmware/frame_codec_test.cpp)
+target_link_libraries(firmware_tests PRIVATE ldvrig_firmware_host GTest::gmock GTest::gtest_main)
+gtest_discover_tests(firmware_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
 # The USB side, through the real libusb code path under umockdev: every test runs under
 # umockdev-wrapper (its preload emulates /dev and /sys).
 find_program(UMOCKDEV_WRAPPER umockdev-wrapper REQUIRED)
