@@ -396,3 +396,54 @@ TEST_F(Cli, SimBenchRefusesABadConfigurationNamingTheKey) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("bad.toml: stage.serial_port: missing"));
 }
+
+TEST_F(Cli, LdvListInfoAndCaptureOnTheEmulatedLdv) {
+  Result r = run_ldvrig("ldv list --sim --json", scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)[0]["serial"], "LDV-SIM-0001");
+  r = run_ldvrig("ldv info --sim --json", scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["wavelength_nm"].get<double>(), 532.0);
+  const auto file = scratch_.path() / "ldv.csv";
+  r = run_ldvrig("ldv capture --sim --sim-belt-mps 2 --seconds 1 --rate-hz 1000 --json --out " + file.string(), scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"], 1000);
+  EXPECT_EQ(j["gaps"], 0);
+  EXPECT_EQ(j["crc_errors"], 0);
+  EXPECT_EQ(j["overflow"], 0);
+  EXPECT_THAT(r.err, HasSubstr("capture LDV-SIM-0001"));  // the progress line
+  // The drive format's ldv.csv: at 2 m/s and the design inclination, v1 = v2 = 2 cos(70 deg).
+  std::ifstream in(file);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,v1,v2,valid,quality1,quality2,flags,sequence");
+  int lines = 0;
+  double sum_v1 = 0.0;
+  while (std::getline(in, line)) {
+    ++lines;
+    sum_v1 += std::stod(line.substr(line.find(',') + 1));
+  }
+  EXPECT_EQ(lines, 1000);
+  EXPECT_NEAR(sum_v1 / lines, 2.0 * std::cos(70.0 * std::numbers::pi / 180.0), 1e-4);
+}
+
+TEST_F(Cli, AnUnplugMidCaptureExitsWithCode2AndKeepsTheFrames) {
+  const auto file = scratch_.path() / "ldv.csv";
+  const Result r =
+      run_ldvrig("ldv capture --sim --seconds 5 --rate-hz 1000 --sim-unplug-after-s 0.5 --out " + file.string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("the LDV was disconnected; the "));
+  EXPECT_THAT(r.err, HasSubstr("frames received are in " + file.string()));
+  std::ifstream in(file);
+  int lines = -1;  // the header
+  for (std::string line; std::getline(in, line);) ++lines;
+  EXPECT_GT(lines, 300);
+  EXPECT_LT(lines, 5000);
+}
+
+TEST_F(Cli, NoLdvOnTheBusIsAClearError) {
+  const Result r = run_ldvrig("ldv info --serial LDV-0042", scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("no LDV (USB 1209:0001) with serial LDV-0042"));
+}
