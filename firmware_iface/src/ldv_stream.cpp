@@ -3,6 +3,8 @@
 #include <libusb.h>
 #include <readerwriterqueue/readerwriterqueue.h>
 
+#include <pthread.h>
+
 #include <chrono>
 
 namespace ldvrig::firmware_iface {
@@ -35,6 +37,7 @@ LdvStream::LdvStream(LdvDevice& device, const StreamConfig& config)
     ++in_flight_;
   }
   thread_ = std::thread([this] { run_events(); });
+  pthread_setname_np(thread_.native_handle(), "ldv-events");  // for profilers and the CPU benchmark
 }
 
 LdvStream::~LdvStream() {
