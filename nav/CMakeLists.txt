@@ -2,6 +2,7 @@
 # drive logs; uses Eigen and the standard library only.
 add_library(ldvrig_nav
   src/alignment.cpp
+  src/bench_fit.cpp
   src/bench_geometry.cpp
   src/csv_reader.cpp
   src/dead_reckoning.cpp

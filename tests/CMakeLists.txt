@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(nav_tests
   nav/alignment_test.cpp
+  nav/bench_fit_test.cpp
   nav/csv_reader_test.cpp
   nav/earth_test.cpp
   nav/ins_error_model_test.cpp
@@ -15,7 +16,7 @@ add_executable(nav_tests
   nav/sensor_models_test.cpp
   nav/simulator_floor_test.cpp
 )
-target_link_libraries(nav_tests PRIVATE ldvrig_nav GTest::gtest_main)
+target_link_libraries(nav_tests PRIVATE ldvrig_nav GTest::gmock GTest::gtest_main)
 gtest_discover_tests(nav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(rig_tests rig/bench_session_test.cpp rig/belt_test.cpp rig/modbus_link_test.cpp rig/register_map_test.cpp rig/stage_test.cpp

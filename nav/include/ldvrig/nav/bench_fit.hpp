@@ -1,0 +1,64 @@
+#pragma once
+// The bench calibration of an LDV (the DUT): from pose captures (belt speed, stage tilt and
+// rotation from their encoders; each probe's mean line-of-sight speed with its standard error),
+// estimate by weighted nonlinear least squares dtheta1 and dtheta2 (relative to the fixture's
+// reference surface: the tilt stage's zero), a scale factor (common, or one per probe), and the
+// fixture's yaw zero offset (the rotation encoder's zero against the belt's direction), with their
+// covariance, the residual of every pose, and the Cramer-Rao bound of a plan.
+//
+// What the bench cannot observe: phi_mz, the LDV's heading against the IMU, needs the IMU on the
+// vehicle (the Kalman calibration of ldv_calibration.hpp). And a tilt zero offset of the fixture
+// is indistinguishable from dtheta_B = (dtheta2 - dtheta1) / 2: the dthetas are relative to the
+// tilt stage's zero, whose offset to the vehicle's mounting the installation must carry.
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "ldvrig/nav/bench_geometry.hpp"
+#include "ldvrig/nav/ldv_model.hpp"
+
+namespace ldvrig::nav {
+
+struct BenchObservation {
+  BenchPose pose;                  // as the encoders read it
+  double v1 = 0.0, v2 = 0.0;       // mean line-of-sight speeds, m/s
+  double sigma_v1 = 1e-5, sigma_v2 = 1e-5;  // their standard errors
+};
+
+struct BenchParameters {
+  double dtheta1 = 0.0, dtheta2 = 0.0;  // rad
+  double scale1 = 0.0, scale2 = 0.0;    // reported = (1 + scale) * true; equal unless per probe
+  double yaw_offset = 0.0;              // rad: true rotation = encoder + yaw_offset
+};
+
+struct BenchFitOptions {
+  bool per_probe_scale = false;
+  bool fit_yaw_offset = true;
+  double theta_d = kDesignInclinationRad;
+};
+
+// What the model says a pose shows.
+ProbeSpeeds predict_bench(const BenchParameters& p, const BenchPose& pose, double theta_d = kDesignInclinationRad);
+
+struct BenchFit {
+  BenchParameters parameters;
+  std::vector<std::string> names;  // of the fitted parameters, in the covariance's order
+  Eigen::MatrixXd covariance;      // from the standard errors, inflated by chi2/dof when that exceeds 1
+  std::vector<ProbeSpeeds> residuals;  // measured - predicted, per observation
+  double chi2 = 0.0;
+  int dof = 0;
+  int iterations = 0;
+  double sigma(const std::string& name) const;  // 1-sigma of a fitted parameter
+};
+
+// Throws std::invalid_argument when the poses cannot determine the parameters (too few, or a
+// plan without the tilt or rotation that separates them), naming what is missing.
+BenchFit fit_bench(const std::vector<BenchObservation>& observations, const BenchFitOptions& options = {});
+
+// The Cramer-Rao bound of a plan: the 1-sigma of each fitted parameter (in the order of
+// BenchFit::names) that poses with these standard errors reach at the parameters `at`.
+Eigen::VectorXd bench_cramer_rao(const std::vector<BenchObservation>& plan, const BenchParameters& at,
+                                 const BenchFitOptions& options = {});
+
+}  // namespace ldvrig::nav

@@ -1,0 +1,103 @@
+// The bench fit against the truth it was given: poses from the model with the DUT's parameters,
+// noise of the stated standard errors; the estimates must lie within their sigmas over seeds.
+#include "ldvrig/nav/bench_fit.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+using namespace ldvrig::nav;
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::vector<BenchPose> fat_like_plan() {
+  std::vector<BenchPose> plan;
+  for (double v : {-2.0, -1.0, -0.5, 0.5, 1.0, 2.0}) plan.push_back({v, 0.0, 0.0});
+  for (double t : {-15.0, -10.0, -5.0, 5.0, 10.0, 15.0}) plan.push_back({1.5, t * kDeg, 0.0});
+  for (double r : {-20.0, -10.0, 10.0, 20.0}) plan.push_back({1.5, 0.0, r * kDeg});
+  return plan;
+}
+
+std::vector<BenchObservation> observe(const std::vector<BenchPose>& plan, const BenchParameters& truth, double sigma,
+                                      std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<BenchObservation> obs;
+  for (const BenchPose& p : plan) {
+    const ProbeSpeeds s = predict_bench(truth, p);
+    obs.push_back({p, s.v1 + noise(rng), s.v2 + noise(rng), sigma, sigma});
+  }
+  return obs;
+}
+
+const BenchParameters kTruth{0.5 * kDeg, -0.3 * kDeg, 0.002, 0.002, 0.4 * kDeg};
+}  // namespace
+
+TEST(BenchGeometry, TiltTurnsTheProbesOppositeWaysAndRotationShowsVCosPsi) {
+  const LdvModel design;
+  const ProbeSpeeds level = design.probe_speeds(ldv_velocity_on_bench({1.0, 0.0, 0.0}));
+  const ProbeSpeeds up = design.probe_speeds(ldv_velocity_on_bench({1.0, 5 * kDeg, 0.0}));
+  EXPECT_NEAR(up.v1, std::cos(75 * kDeg), 1e-12);  // nose up: probe 1 meets the belt more steeply
+  EXPECT_NEAR(up.v2, std::cos(65 * kDeg), 1e-12);
+  const Vec3 turned = ldv_velocity_on_bench({1.0, 0.0, 30 * kDeg});
+  EXPECT_NEAR(turned.y(), std::cos(30 * kDeg), 1e-12);
+  EXPECT_NEAR(level.v1, level.v2, 1e-12);
+}
+
+TEST(BenchFit, RecoversTheInjectedParametersWithinThreeSigmaOverSeeds) {
+  double worst_normalized = 0.0, sum_sq = 0.0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const BenchFit fit = fit_bench(observe(fat_like_plan(), kTruth, 1e-5, seed));
+    const double errors[] = {fit.parameters.dtheta1 - kTruth.dtheta1, fit.parameters.dtheta2 - kTruth.dtheta2,
+                             fit.parameters.scale1 - kTruth.scale1, fit.parameters.yaw_offset - kTruth.yaw_offset};
+    const char* names[] = {"dtheta1", "dtheta2", "scale", "yaw_offset"};
+    for (int i = 0; i < 4; ++i) {
+      const double z = errors[i] / fit.sigma(names[i]);
+      worst_normalized = std::max(worst_normalized, std::abs(z));
+      sum_sq += z * z;
+      ++n;
+    }
+    EXPECT_EQ(fit.residuals.size(), fat_like_plan().size());
+  }
+  EXPECT_LT(worst_normalized, 3.5);
+  const double rms = std::sqrt(sum_sq / n);
+  EXPECT_GT(rms, 0.5);  // the sigmas are neither optimistic nor very pessimistic
+  EXPECT_LT(rms, 1.6);
+}
+
+TEST(BenchFit, PerProbeScalesAreObservableWithTheTiltSweep) {
+  BenchParameters truth = kTruth;
+  truth.scale2 = -0.001;
+  BenchFitOptions o;
+  o.per_probe_scale = true;
+  const BenchFit fit = fit_bench(observe(fat_like_plan(), truth, 1e-5, 4), o);
+  EXPECT_NEAR(fit.parameters.scale1, 0.002, 4 * fit.sigma("scale1"));
+  EXPECT_NEAR(fit.parameters.scale2, -0.001, 4 * fit.sigma("scale2"));
+  EXPECT_NEAR(fit.parameters.dtheta1, truth.dtheta1, 4 * fit.sigma("dtheta1"));
+}
+
+TEST(BenchFit, TheCramerRaoBoundIsTheFitsSigmaWhenTheNoiseIsAsStated) {
+  const auto obs = observe(fat_like_plan(), kTruth, 1e-5, 2);
+  const BenchFit fit = fit_bench(obs);
+  const Eigen::VectorXd crb = bench_cramer_rao(obs, kTruth);
+  // Equal unless chi2/dof > 1 inflated the fit's (then by at most its square root).
+  EXPECT_NEAR(fit.sigma("dtheta1") / crb[0], std::sqrt(std::max(1.0, fit.chi2 / fit.dof)), 0.05);
+  EXPECT_LT(crb[0], 0.001 * kDeg);
+}
+
+TEST(BenchFit, APlanWithoutRotationCannotDetermineTheYawOffset) {
+  std::vector<BenchPose> plan;
+  for (double v : {-1.0, 1.0, 2.0}) plan.push_back({v, 0.0, 0.0});
+  for (double t : {-10.0, 10.0}) plan.push_back({1.0, t * kDeg, 0.0});
+  EXPECT_THAT([&] { fit_bench(observe(plan, kTruth, 1e-5, 1)); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("cannot determine yaw_offset")));
+  BenchFitOptions o;
+  o.fit_yaw_offset = false;
+  const BenchFit fit = fit_bench(observe(plan, {0.5 * kDeg, -0.3 * kDeg, 0.002, 0.002, 0.0}, 1e-5, 1), o);
+  EXPECT_NEAR(fit.parameters.dtheta1, 0.5 * kDeg, 4 * fit.sigma("dtheta1"));
+}
