@@ -4,6 +4,7 @@ add_library(ldvrig_nav
   src/alignment.cpp
   src/bench_fit.cpp
   src/bench_geometry.cpp
+  src/bench_planner.cpp
   src/csv_reader.cpp
   src/dead_reckoning.cpp
   src/drive_io.cpp

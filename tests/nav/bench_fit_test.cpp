@@ -1,6 +1,7 @@
 // The bench fit against the truth it was given: poses from the model with the DUT's parameters,
 // noise of the stated standard errors; the estimates must lie within their sigmas over seeds.
 #include "ldvrig/nav/bench_fit.hpp"
+#include "ldvrig/nav/bench_planner.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -100,4 +101,25 @@ TEST(BenchFit, APlanWithoutRotationCannotDetermineTheYawOffset) {
   o.fit_yaw_offset = false;
   const BenchFit fit = fit_bench(observe(plan, {0.5 * kDeg, -0.3 * kDeg, 0.002, 0.002, 0.0}, 1e-5, 1), o);
   EXPECT_NEAR(fit.parameters.dtheta1, 0.5 * kDeg, 4 * fit.sigma("dtheta1"));
+}
+
+TEST(BenchPlanner, ReachesTheTargetSigmaAndATighterTargetCostsMoreBenchTime) {
+  const BenchDynamics d;
+  const BenchFitOptions o;
+  const auto loose = plan_for_sigma(0.002 * kDeg, d, o, 10 * kDeg, 15 * kDeg, 2.0);
+  const auto tight = plan_for_sigma(0.0005 * kDeg, d, o, 10 * kDeg, 15 * kDeg, 2.0);
+  EXPECT_LE(std::max(loose.sigma_dtheta1, loose.sigma_dtheta2), 0.002 * kDeg);
+  EXPECT_LE(std::max(tight.sigma_dtheta1, tight.sigma_dtheta2), 0.0005 * kDeg);
+  EXPECT_GT(tight.bench_time_s, loose.bench_time_s);
+  EXPECT_NEAR(plan_time(loose.poses, d), loose.bench_time_s, 1e-9);
+  // The bound it claims is the fit's: simulate the plan and fit it.
+  const BenchFit fit = fit_bench(expected_observations(loose.poses, kTruth, d));
+  EXPECT_NEAR(fit.sigma("dtheta1"), bench_cramer_rao(expected_observations(loose.poses, kTruth, d), kTruth)[0], 1e-6 * kDeg);
+}
+
+TEST(BenchPlanner, TransitionsFollowTheDynamics) {
+  const BenchDynamics d;
+  // 10 deg at 0.35 rad/s and 1 rad/s^2: a trapezoid of 0.85 s, plus settling.
+  EXPECT_NEAR(transition_time({0, 0, 0}, {0, 10 * kDeg, 0}, d), 10 * kDeg / 0.35 + 0.35 + d.axis_settle_s, 1e-9);
+  EXPECT_NEAR(transition_time({0, 0, 0}, {2.0, 0, 0}, d), 0.3 * std::log(2.0 / 0.002), 1e-9);
 }
