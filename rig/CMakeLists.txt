@@ -6,6 +6,9 @@ add_library(ldvrig_registers src/register_codec.cpp src/register_map.cpp src/tom
 target_include_directories(ldvrig_registers PUBLIC include)
 target_link_libraries(ldvrig_registers PUBLIC tomlplusplus::tomlplusplus)
 
+find_package(OpenSSL REQUIRED)
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+
 add_library(ldvrig_rig
   src/drive_metadata.cpp
   src/bench_session.cpp
@@ -14,6 +17,10 @@ add_library(ldvrig_rig
   src/interrupt.cpp
   src/json_file.cpp
   src/ldv_capture.cpp
+  src/outcome.cpp
+  src/sqlite_result_store.cpp
+  src/test_limits.cpp
+  src/test_run.cpp
   src/mapped_device.cpp
   src/modbus_link.cpp
   src/nav_outputs.cpp
@@ -22,7 +29,7 @@ add_library(ldvrig_rig
   src/station_config.cpp
 )
 target_include_directories(ldvrig_rig PUBLIC include ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(ldvrig_rig PUBLIC ldvrig_nav ldvrig_registers ldvrig_firmware_host nlohmann_json::nlohmann_json fmt::fmt PRIVATE PkgConfig::LIBMODBUS tomlplusplus::tomlplusplus)
+target_link_libraries(ldvrig_rig PUBLIC ldvrig_nav ldvrig_registers ldvrig_firmware_host nlohmann_json::nlohmann_json fmt::fmt PRIVATE PkgConfig::LIBMODBUS tomlplusplus::tomlplusplus PkgConfig::SQLITE3 OpenSSL::Crypto)
 
 add_executable(ldvrig
   app/bench_commands.cpp

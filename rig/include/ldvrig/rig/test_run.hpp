@@ -1,0 +1,71 @@
+#pragma once
+// One run of a procedure (FAT, checkout) as a sequence of phases with measurements judged against
+// the limits file, kept as it goes: after every phase the JSON record is rewritten (atomically) and
+// the phase goes into the result store in a transaction of its own. The record carries what a
+// factory needs to trace the run months later (DESIGN.md): DUT, station, operator, times,
+// software and commit, the limits file and its hash, the station configuration, every
+// measurement, and the raw captures with their hashes.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ldvrig/rig/result_store.hpp"
+#include "ldvrig/rig/test_limits.hpp"
+
+namespace ldvrig::rig {
+
+struct Traceability {
+  std::string dut_serial, dut_firmware, station_id, operator_name, command_line;
+  nlohmann::json dut, station;  // identity and configuration as found
+};
+
+class Phase {
+ public:
+  explicit Phase(const std::string& name, const TestLimits& limits) : name_(name), limits_(limits) {}
+  // Judged against the limits file's entry of that name (which must exist).
+  void measure(const std::string& name, double value);
+  // Data of the phase for the record and the report; not judged.
+  nlohmann::json& data() { return data_; }
+  const std::vector<Measurement>& measurements() const { return measurements_; }
+
+ private:
+  std::string name_;
+  const TestLimits& limits_;
+  std::vector<Measurement> measurements_;
+  nlohmann::json data_ = nlohmann::json::object();
+};
+
+class TestRun {
+ public:
+  TestRun(std::string kind, Traceability trace, const TestLimits& limits, ResultStore& store, std::filesystem::path out_dir);
+
+  // Runs a phase. An exception in its body makes the phase ERROR; it is recorded and rethrown.
+  void phase(const std::string& name, const std::function<void(Phase&)>& body);
+  void add_capture(const std::filesystem::path& file, const std::string& what);
+  // Ends the run: its outcome from the phases, unless `ended_by` (ERROR, ABORTED) says otherwise.
+  TestOutcome finish(std::optional<TestOutcome> ended_by = std::nullopt, const std::string& why = "");
+
+  const std::string& id() const { return info_.id; }
+  const nlohmann::json& record() const { return record_; }
+  std::filesystem::path record_path() const { return out_dir_ / "record.json"; }
+  const std::vector<Measurement>& measurements() const { return measurements_; }
+
+ private:
+  void write_record();
+
+  RunInfo info_;
+  const TestLimits& limits_;
+  ResultStore& store_;
+  std::filesystem::path out_dir_;
+  nlohmann::json record_;
+  std::vector<PhaseOutcome> outcomes_;
+  std::vector<Measurement> measurements_;
+};
+
+// UTC now as ISO 8601 ("2026-12-13T04:15:02Z"); compact for file and run names ("20261213T041502Z").
+std::string utc_now(bool compact = false);
+
+}  // namespace ldvrig::rig

@@ -1,0 +1,208 @@
+// The SQLite result store. The schema's version is SQLite's user_version; each migration takes
+// the database one version further, in a transaction.
+#include <sqlite3.h>
+
+#include <array>
+#include <stdexcept>
+
+#include "ldvrig/rig/result_store.hpp"
+
+namespace ldvrig::rig {
+
+namespace {
+
+constexpr std::array<const char*, 2> kMigrations{
+    // 1: runs, phases, measurements.
+    "CREATE TABLE runs (id TEXT PRIMARY KEY, kind TEXT NOT NULL, dut_serial TEXT NOT NULL, station_id TEXT NOT NULL,"
+    " operator TEXT NOT NULL, started TEXT NOT NULL, ended TEXT, outcome TEXT, software TEXT NOT NULL, record_path TEXT);"
+    "CREATE TABLE phases (run_id TEXT NOT NULL REFERENCES runs(id), seq INTEGER NOT NULL, name TEXT NOT NULL,"
+    " outcome TEXT NOT NULL, started TEXT NOT NULL, ended TEXT NOT NULL, error TEXT, PRIMARY KEY (run_id, seq));"
+    "CREATE TABLE measurements (run_id TEXT NOT NULL REFERENCES runs(id), phase TEXT NOT NULL, name TEXT NOT NULL,"
+    " value REAL, unit TEXT NOT NULL, low REAL, high REAL, outcome TEXT NOT NULL);",
+    // 2: the indexes that results list filters by.
+    "CREATE INDEX runs_by_serial ON runs(dut_serial, started); CREATE INDEX runs_by_station ON runs(station_id, started);"
+    "CREATE INDEX measurements_by_run ON measurements(run_id);",
+};
+
+MeasurementOutcome measurement_outcome_from(const std::string& s) {
+  for (auto o : {MeasurementOutcome::kPass, MeasurementOutcome::kMarginal, MeasurementOutcome::kFail, MeasurementOutcome::kUnset,
+                 MeasurementOutcome::kSkipped})
+    if (s == to_string(o)) return o;
+  return MeasurementOutcome::kUnset;
+}
+
+PhaseOutcome phase_outcome_from(const std::string& s) {
+  for (auto o : {PhaseOutcome::kPass, PhaseOutcome::kFail, PhaseOutcome::kSkip, PhaseOutcome::kError})
+    if (s == to_string(o)) return o;
+  return PhaseOutcome::kError;
+}
+
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql, const std::string& where) : db_(db), where_(where) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) fail("prepare");
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int i, const std::string& s) {
+    sqlite3_bind_text(stmt_, i, s.c_str(), -1, SQLITE_TRANSIENT);
+    return *this;
+  }
+  Statement& bind(int i, const std::optional<double>& v) {
+    v ? sqlite3_bind_double(stmt_, i, *v) : sqlite3_bind_null(stmt_, i);
+    return *this;
+  }
+  Statement& bind(int i, int v) {
+    sqlite3_bind_int(stmt_, i, v);
+    return *this;
+  }
+  bool step() {
+    const int r = sqlite3_step(stmt_);
+    if (r == SQLITE_ROW) return true;
+    if (r != SQLITE_DONE) fail("step");
+    return false;
+  }
+  std::string text(int c) const {
+    const auto* t = sqlite3_column_text(stmt_, c);
+    return t ? reinterpret_cast<const char*>(t) : "";
+  }
+  std::optional<double> real(int c) const {
+    if (sqlite3_column_type(stmt_, c) == SQLITE_NULL) return std::nullopt;
+    return sqlite3_column_double(stmt_, c);
+  }
+
+ private:
+  [[noreturn]] void fail(const char* what) const { throw std::runtime_error(where_ + ": " + what + ": " + sqlite3_errmsg(db_)); }
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+  std::string where_;
+};
+
+class SqliteResultStore : public ResultStore {
+ public:
+  explicit SqliteResultStore(const std::filesystem::path& file) : where_(file.string()) {
+    if (sqlite3_open(file.c_str(), &db_) != SQLITE_OK) {
+      const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+      sqlite3_close(db_);
+      throw std::runtime_error(where_ + ": cannot open the results database: " + why);
+    }
+    sqlite3_busy_timeout(db_, 5000);
+    exec("PRAGMA journal_mode=WAL; PRAGMA foreign_keys=ON;");
+    migrate();
+  }
+  ~SqliteResultStore() override { sqlite3_close(db_); }
+
+  void begin_run(const RunInfo& r) override {
+    Statement s(db_,
+                "INSERT INTO runs (id, kind, dut_serial, station_id, operator, started, software, record_path)"
+                " VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                where_);
+    s.bind(1, r.id).bind(2, r.kind).bind(3, r.dut_serial).bind(4, r.station_id).bind(5, r.operator_name).bind(6, r.started);
+    s.bind(7, r.software).bind(8, r.record_path).step();
+  }
+
+  void add_phase(const std::string& run_id, const PhaseRecord& p) override {
+    exec("BEGIN IMMEDIATE");
+    try {
+      Statement count(db_, "SELECT COUNT(*) FROM phases WHERE run_id = ?", where_);
+      count.bind(1, run_id).step();
+      const int seq = static_cast<int>(count.real(0).value_or(0.0));
+      Statement s(db_, "INSERT INTO phases (run_id, seq, name, outcome, started, ended, error) VALUES (?, ?, ?, ?, ?, ?, ?)", where_);
+      s.bind(1, run_id).bind(2, seq).bind(3, p.name).bind(4, to_string(p.outcome)).bind(5, p.started).bind(6, p.ended);
+      s.bind(7, p.error).step();
+      for (const Measurement& m : p.measurements) {
+        Statement ms(db_,
+                     "INSERT INTO measurements (run_id, phase, name, value, unit, low, high, outcome) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                     where_);
+        ms.bind(1, run_id).bind(2, p.name).bind(3, m.name).bind(4, m.value).bind(5, m.unit).bind(6, m.low).bind(7, m.high);
+        ms.bind(8, to_string(m.outcome)).step();
+      }
+      exec("COMMIT");
+    } catch (...) {
+      exec("ROLLBACK");
+      throw;
+    }
+  }
+
+  void end_run(const std::string& run_id, TestOutcome outcome, const std::string& ended) override {
+    Statement s(db_, "UPDATE runs SET ended = ?, outcome = ? WHERE id = ?", where_);
+    s.bind(1, ended).bind(2, to_string(outcome)).bind(3, run_id).step();
+  }
+
+  std::vector<RunSummary> runs(const RunFilter& f) override {
+    Statement s(db_,
+                "SELECT id, kind, dut_serial, station_id, operator, started, software, record_path, ended, outcome FROM runs"
+                " WHERE (?1 IS NULL OR dut_serial = ?1) AND (?2 IS NULL OR station_id = ?2) AND (?3 IS NULL OR outcome = ?3)"
+                " AND (?4 IS NULL OR kind = ?4) AND (?5 IS NULL OR started >= ?5) AND (?6 IS NULL OR started <= ?6)"
+                " ORDER BY started",
+                where_);
+    const auto bind = [&](int i, const std::optional<std::string>& v) {
+      if (v) s.bind(i, *v);
+    };
+    bind(1, f.serial);
+    bind(2, f.station);
+    bind(3, f.outcome);
+    bind(4, f.kind);
+    bind(5, f.since);
+    bind(6, f.until);
+    std::vector<RunSummary> out;
+    while (s.step())
+      out.push_back({{s.text(0), s.text(1), s.text(2), s.text(3), s.text(4), s.text(5), s.text(6), s.text(7)}, s.text(8), s.text(9)});
+    return out;
+  }
+
+  std::vector<PhaseRecord> phases(const std::string& run_id) override {
+    std::vector<PhaseRecord> out;
+    Statement s(db_, "SELECT name, outcome, started, ended, error FROM phases WHERE run_id = ? ORDER BY seq", where_);
+    s.bind(1, run_id);
+    while (s.step()) out.push_back({s.text(0), phase_outcome_from(s.text(1)), s.text(2), s.text(3), s.text(4), {}});
+    Statement m(db_, "SELECT phase, name, value, unit, low, high, outcome FROM measurements WHERE run_id = ? ORDER BY rowid", where_);
+    m.bind(1, run_id);
+    while (m.step())
+      for (PhaseRecord& p : out)
+        if (p.name == m.text(0)) p.measurements.push_back({m.text(1), m.text(3), m.text(0), m.real(2), m.real(4), m.real(5),
+                                                           measurement_outcome_from(m.text(6))});
+    return out;
+  }
+
+ private:
+  void exec(const char* sql) {
+    char* error = nullptr;
+    if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+      const std::string why = error ? error : "unknown";
+      sqlite3_free(error);
+      throw std::runtime_error(where_ + ": " + why);
+    }
+  }
+
+  void migrate() {
+    Statement v(db_, "PRAGMA user_version", where_);
+    v.step();
+    const auto version = static_cast<std::size_t>(v.real(0).value_or(0.0));
+    if (version > kMigrations.size())
+      throw std::runtime_error(where_ + ": the results database has schema version " + std::to_string(version) +
+                               ", newer than this ldvrig's " + std::to_string(kMigrations.size()) + ": update ldvrig");
+    for (std::size_t i = version; i < kMigrations.size(); ++i) {
+      exec("BEGIN IMMEDIATE");
+      try {
+        exec(kMigrations[i]);
+        exec(("PRAGMA user_version = " + std::to_string(i + 1)).c_str());
+        exec("COMMIT");
+      } catch (...) {
+        exec("ROLLBACK");
+        throw;
+      }
+    }
+  }
+
+  std::string where_;
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<ResultStore> open_sqlite_store(const std::filesystem::path& file) { return std::make_unique<SqliteResultStore>(file); }
+
+}  // namespace ldvrig::rig

@@ -1,0 +1,116 @@
+#include "ldvrig/rig/test_run.hpp"
+
+#include <chrono>
+#include <ctime>
+
+#include "ldvrig/rig/json_file.hpp"
+
+namespace ldvrig::rig {
+
+namespace {
+
+nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+nlohmann::json measurement_json(const Measurement& m) {
+  return {{"name", m.name}, {"phase", m.phase}, {"value", optional_json(m.value)}, {"unit", m.unit},
+          {"low", optional_json(m.low)}, {"high", optional_json(m.high)}, {"outcome", to_string(m.outcome)}};
+}
+
+}  // namespace
+
+std::string utc_now(bool compact) {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, compact ? "%Y%m%dT%H%M%SZ" : "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+void Phase::measure(const std::string& name, double value) {
+  const Limit& l = limits_.at(name);
+  measurements_.push_back({name, l.unit, name_, value, l.low, l.high, judge(value, l)});
+}
+
+TestRun::TestRun(std::string kind, Traceability trace, const TestLimits& limits, ResultStore& store, std::filesystem::path out_dir)
+    : limits_(limits), store_(store), out_dir_(std::move(out_dir)) {
+  std::filesystem::create_directories(out_dir_);
+  info_.kind = kind;
+  info_.dut_serial = trace.dut_serial;
+  info_.station_id = trace.station_id;
+  info_.operator_name = trace.operator_name;
+  info_.started = utc_now();
+  info_.id = kind + "-" + trace.dut_serial + "-" + utc_now(true);
+  info_.software = software_json().dump();
+  info_.record_path = std::filesystem::absolute(record_path()).string();
+  record_ = {{"format", "ldvrig-test-record"},
+             {"format_version", 1},
+             {"id", info_.id},
+             {"kind", kind},
+             {"outcome", nullptr},
+             {"dut", {{"serial", trace.dut_serial}, {"firmware", trace.dut_firmware}, {"identity", trace.dut}}},
+             {"station", {{"id", trace.station_id}, {"configuration", trace.station}}},
+             {"operator", trace.operator_name},
+             {"started", info_.started},
+             {"ended", nullptr},
+             {"software", software_json()},
+             {"command_line", trace.command_line},
+             {"limits", {{"file", std::filesystem::absolute(limits.file).string()}, {"name", limits.name},
+                         {"version", limits.version}, {"sha256", limits.sha256}}},
+             {"phases", nlohmann::json::array()},
+             {"measurements", nlohmann::json::array()},
+             {"captures", nlohmann::json::array()}};
+  store_.begin_run(info_);
+  write_record();
+}
+
+void TestRun::write_record() { write_json_file(record_path(), record_); }
+
+void TestRun::phase(const std::string& name, const std::function<void(Phase&)>& body) {
+  PhaseRecord rec;
+  rec.name = name;
+  rec.started = utc_now();
+  Phase p(name, limits_);
+  std::exception_ptr error;
+  try {
+    body(p);
+    rec.outcome = phase_outcome(p.measurements());
+  } catch (const std::exception& e) {
+    rec.outcome = PhaseOutcome::kError;
+    rec.error = e.what();
+    error = std::current_exception();
+  }
+  rec.ended = utc_now();
+  rec.measurements = p.measurements();
+  outcomes_.push_back(rec.outcome);
+  nlohmann::json ms = nlohmann::json::array();
+  for (const Measurement& m : rec.measurements) {
+    ms.push_back(measurement_json(m));
+    record_["measurements"].push_back(measurement_json(m));
+    measurements_.push_back(m);
+  }
+  record_["phases"].push_back({{"name", name}, {"outcome", to_string(rec.outcome)}, {"started", rec.started}, {"ended", rec.ended},
+                               {"error", rec.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(rec.error)},
+                               {"measurements", ms}, {"data", p.data()}});
+  store_.add_phase(info_.id, rec);
+  write_record();
+  if (error) std::rethrow_exception(error);
+}
+
+void TestRun::add_capture(const std::filesystem::path& file, const std::string& what) {
+  record_["captures"].push_back({{"file", std::filesystem::relative(file, out_dir_).string()}, {"what", what},
+                                 {"bytes", std::filesystem::file_size(file)}, {"sha256", sha256_of_file(file)}});
+  write_record();
+}
+
+TestOutcome TestRun::finish(std::optional<TestOutcome> ended_by, const std::string& why) {
+  const TestOutcome outcome = ended_by ? *ended_by : test_outcome(outcomes_);
+  record_["outcome"] = to_string(outcome);
+  record_["ended"] = utc_now();
+  if (!why.empty()) record_["ended_because"] = why;
+  write_record();
+  store_.end_run(info_.id, outcome, record_["ended"]);
+  return outcome;
+}
+
+}  // namespace ldvrig::rig
