@@ -13,6 +13,8 @@ add_library(ldvrig_rig
   src/drive_metadata.cpp
   src/bench_session.cpp
   src/belt.cpp
+  src/bench_acquisition.cpp
+  src/bench_plan_file.cpp
   src/heartbeat.cpp
   src/interrupt.cpp
   src/json_file.cpp

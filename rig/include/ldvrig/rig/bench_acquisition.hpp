@@ -1,0 +1,68 @@
+#pragma once
+// The bench and the LDV together, for the procedures: set a pose (stage tilt and rotation, belt
+// speed) and wait until it has settled, then dwell there and average what the LDV reads against
+// what the encoders say; oscillate the tilt axis while the belt runs. The LDV streams throughout;
+// every frame goes to the raw capture file (with the pose it belongs to, -1 between poses) and
+// every encoder sample to its own file, so that a record can be recomputed from them.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ldvrig/firmware_iface/ldv_stream.hpp"
+#include "ldvrig/nav/bench_fit.hpp"
+#include "ldvrig/nav/bench_planner.hpp"
+#include "ldvrig/rig/bench_session.hpp"
+
+namespace ldvrig::rig {
+
+struct PoseCapture {
+  int index = 0;
+  nav::PlanPose planned;
+  nav::BenchObservation observation;  // encoder means, LDV means, standard errors (LDV and belt encoder)
+  std::size_t frames = 0, flagged = 0;
+  int quality_min = 255;
+};
+
+struct OscillationSample {
+  double t = 0.0;  // host monotonic
+  double value = 0.0;
+};
+
+struct Oscillation {
+  std::vector<OscillationSample> tilt;     // the encoder, rad
+  std::vector<firmware_iface::TimedFrame> frames;
+};
+
+class BenchAcquisition {
+ public:
+  BenchAcquisition(BenchSession& bench, firmware_iface::LdvDevice& ldv, std::uint32_t rate_hz, const std::filesystem::path& capture_dir);
+  ~BenchAcquisition();  // stops the LDV stream
+
+  // Homes both axes (resetting faults) and stops the belt.
+  void home();
+  void go_to(const nav::BenchPose& pose);
+  PoseCapture dwell(const nav::PlanPose& pose);  // go_to, then average over its dwell
+  // Tilt between -amplitude and +amplitude for the given number of full cycles with the belt at speed.
+  Oscillation oscillate_tilt(double amplitude_rad, int cycles, double speed_mps);
+
+  std::filesystem::path frames_file() const { return dir_ / "ldv-frames.csv"; }
+  std::filesystem::path encoders_file() const { return dir_ / "encoders.csv"; }
+  double ldv_half_wavelength() const { return half_lambda_; }
+
+ private:
+  // Pops every waiting frame, writing each to the raw file under pose `index`; keeps them in `into` if given.
+  void drain(int index, std::vector<firmware_iface::TimedFrame>* into);
+  void check_stream() const;
+
+  BenchSession& bench_;
+  firmware_iface::LdvDevice& ldv_;
+  std::filesystem::path dir_;
+  std::unique_ptr<firmware_iface::LdvStream> stream_;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> frames_out_, encoders_out_;
+  double half_lambda_;
+  int next_index_ = 0;
+};
+
+}  // namespace ldvrig::rig

@@ -1,0 +1,188 @@
+#include "ldvrig/rig/bench_acquisition.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "ldvrig/rig/interrupt.hpp"
+
+namespace ldvrig::rig {
+
+namespace fw = firmware_iface;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr std::uint16_t kInvalid = fw::kSignalLost1 | fw::kSignalLost2 | fw::kSaturated1 | fw::kSaturated2;
+
+double monotonic_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+std::unique_ptr<std::FILE, int (*)(std::FILE*)> open_csv(const std::filesystem::path& file, const char* header) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(file.c_str(), "w"), &std::fclose);
+  if (!f) throw std::runtime_error(file.string() + ": cannot write");
+  std::fputs(header, f.get());
+  return f;
+}
+
+// Mean and standard error of the mean.
+struct Stats {
+  double n = 0, sum = 0, sum_sq = 0;
+  void add(double v) {
+    n += 1;
+    sum += v;
+    sum_sq += v * v;
+  }
+  double mean() const { return n > 0 ? sum / n : 0.0; }
+  double sem() const { return n > 1 ? std::sqrt(std::max(0.0, (sum_sq - sum * sum / n) / (n - 1)) / n) : 0.0; }
+};
+
+}  // namespace
+
+BenchAcquisition::BenchAcquisition(BenchSession& bench, fw::LdvDevice& ldv, std::uint32_t rate_hz, const std::filesystem::path& dir)
+    : bench_(bench), ldv_(ldv), dir_(dir),
+      frames_out_(open_csv(dir / "ldv-frames.csv", "pose,t,v1,v2,quality1,quality2,flags,sequence\n")),
+      encoders_out_(open_csv(dir / "encoders.csv", "pose,t,belt_mps,tilt_deg,rotation_deg\n")),
+      half_lambda_(ldv.identity().wavelength_nm * 1e-9 / 2.0) {
+  ldv_.set_rate(rate_hz);
+  stream_ = std::make_unique<fw::LdvStream>(ldv_);
+  ldv_.start_stream();
+}
+
+BenchAcquisition::~BenchAcquisition() {
+  try {
+    ldv_.stop_stream();
+  } catch (const std::exception&) {
+    // The LDV is gone; the stream's error has been reported already.
+  }
+}
+
+void BenchAcquisition::check_stream() const {
+  if (stream_->ended()) throw std::runtime_error(stream_->error().value_or("the LDV stream ended"));
+}
+
+void BenchAcquisition::drain(int index, std::vector<fw::TimedFrame>* into) {
+  fw::TimedFrame t;
+  while (stream_->pop(t)) {
+    const fw::Frame& f = t.frame;
+    fmt::print(frames_out_.get(), "{},{:.6f},{:.7f},{:.7f},{},{},{},{}\n", index, t.host_time_s, half_lambda_ * f.doppler1_hz(),
+               half_lambda_ * f.doppler2_hz(), f.quality1, f.quality2, f.flags, f.sequence);
+    if (into) into->push_back(t);
+  }
+}
+
+void BenchAcquisition::home() {
+  bench_.belt().stop();
+  Stage& s = bench_.stage();
+  for (StageAxis a : {StageAxis::kTilt, StageAxis::kRotation}) {
+    s.reset_fault(a);
+    s.enable(a);
+    s.home(a);
+  }
+  for (StageAxis a : {StageAxis::kTilt, StageAxis::kRotation}) {
+    s.wait_settled(a, 0.0, 0.001 * kDeg, 100ms, 30s);
+    drain(-1, nullptr);
+  }
+  bench_.belt().wait_at_speed(0.0, 0.002, 100ms, 30s);
+}
+
+void BenchAcquisition::go_to(const nav::BenchPose& p) {
+  Stage& s = bench_.stage();
+  const AxisLimits& tilt = bench_.config().tilt;
+  const double speed = std::min(tilt.max_speed_rad_s, 20 * kDeg), accel = std::min(tilt.max_accel_rad_s2, 80 * kDeg);
+  s.move_to(StageAxis::kTilt, p.tilt_rad, speed, accel);
+  s.move_to(StageAxis::kRotation, p.rotation_rad, speed, accel);
+  if (p.belt_speed_mps == 0.0) {
+    bench_.belt().stop();
+  } else {
+    bench_.belt().run(p.belt_speed_mps);
+  }
+  s.wait_settled(StageAxis::kTilt, p.tilt_rad, 0.001 * kDeg, 200ms, 30s);
+  drain(-1, nullptr);
+  s.wait_settled(StageAxis::kRotation, p.rotation_rad, 0.001 * kDeg, 200ms, 30s);
+  drain(-1, nullptr);
+  bench_.belt().wait_at_speed(p.belt_speed_mps, 0.002, 200ms, 30s);
+  drain(-1, nullptr);
+  check_stream();
+}
+
+PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
+  go_to(planned.pose);
+  PoseCapture c;
+  c.index = next_index_++;
+  c.planned = planned;
+  drain(-1, nullptr);
+  const double t0 = monotonic_s(), t1 = t0 + planned.dwell_s;
+  Stats belt, tilt, rotation, v1, v2;
+  std::vector<fw::TimedFrame> frames;
+  while (monotonic_s() < t1) {
+    throw_if_interrupted();
+    const double t = monotonic_s();
+    const double b = bench_.belt().encoder(), ti = bench_.stage().encoder(StageAxis::kTilt),
+                 ro = bench_.stage().encoder(StageAxis::kRotation);
+    belt.add(b);
+    tilt.add(ti);
+    rotation.add(ro);
+    fmt::print(encoders_out_.get(), "{},{:.6f},{:.6f},{:.5f},{:.5f}\n", c.index, t, b, ti / kDeg, ro / kDeg);
+    drain(c.index, &frames);
+    check_stream();
+    std::this_thread::sleep_for(4ms);  // the encoders' sampling period
+  }
+  drain(c.index, &frames);
+  for (const fw::TimedFrame& t : frames) {
+    if (t.host_time_s < t0 || t.host_time_s > t1) continue;
+    ++c.frames;
+    c.quality_min = std::min({c.quality_min, static_cast<int>(t.frame.quality1), static_cast<int>(t.frame.quality2)});
+    if ((t.frame.flags & kInvalid) != 0) {
+      ++c.flagged;
+      continue;
+    }
+    v1.add(half_lambda_ * t.frame.doppler1_hz());
+    v2.add(half_lambda_ * t.frame.doppler2_hz());
+  }
+  if (c.frames == 0) throw std::runtime_error(ldv_.describe() + ": no frames in the dwell at pose " + std::to_string(c.index));
+  nav::BenchObservation& o = c.observation;
+  o.pose = {belt.mean(), tilt.mean(), rotation.mean()};
+  o.v1 = v1.mean();
+  o.v2 = v2.mean();
+  // The belt encoder's own uncertainty reaches each probe through v_i / V.
+  const double relative_belt = std::abs(o.pose.belt_speed_mps) > 1e-6 ? belt.sem() / std::abs(o.pose.belt_speed_mps) : 0.0;
+  o.sigma_v1 = std::hypot(v1.sem(), o.v1 * relative_belt);
+  o.sigma_v2 = std::hypot(v2.sem(), o.v2 * relative_belt);
+  return c;
+}
+
+Oscillation BenchAcquisition::oscillate_tilt(double amplitude, int cycles, double speed_mps) {
+  go_to({speed_mps, -amplitude, 0.0});
+  Oscillation out;
+  Stage& s = bench_.stage();
+  const AxisLimits& tilt = bench_.config().tilt;
+  const double speed = std::min(tilt.max_speed_rad_s, 20 * kDeg), accel = std::min(tilt.max_accel_rad_s2, 80 * kDeg);
+  drain(-1, nullptr);
+  const int index = next_index_++;
+  for (int half = 0; half < 2 * cycles; ++half) {
+    const double target = half % 2 == 0 ? amplitude : -amplitude;
+    s.move_to(StageAxis::kTilt, target, speed, accel);
+    const double deadline = monotonic_s() + 30.0;
+    for (;;) {
+      throw_if_interrupted();
+      const double before = monotonic_s();
+      const double angle = s.encoder(StageAxis::kTilt);
+      const double t = 0.5 * (before + monotonic_s());  // the read's midpoint
+      out.tilt.push_back({t, angle});
+      fmt::print(encoders_out_.get(), "{},{:.6f},{:.6f},{:.5f},{:.5f}\n", index, t, speed_mps, angle / kDeg, 0.0);
+      drain(index, &out.frames);
+      check_stream();
+      if (std::abs(angle - target) < 0.01 * kDeg) break;
+      if (t > deadline) throw std::runtime_error("tilt did not reach " + fmt::format("{:.2f}", target / kDeg) + " deg in 30 s");
+      std::this_thread::sleep_for(1ms);
+    }
+  }
+  drain(index, &out.frames);
+  return out;
+}
+
+}  // namespace ldvrig::rig
