@@ -45,8 +45,8 @@ BenchPlan BenchPlan::load(const std::filesystem::path& file) {
   return p;
 }
 
-void BenchPlan::save(const std::filesystem::path& file, const std::string& comment) const {
-  std::ofstream out(file);
+void BenchPlan::save(const std::filesystem::path& to, const std::string& comment) const {
+  std::ofstream out(to);
   out << "# " << comment << "\n[plan]\nname = \"" << name << "\"\nversion = \"" << version << "\"\nrate_hz = " << rate_hz << "\n";
   if (dynamic.cycles > 0)
     out << fmt::format("\n[dynamic]\namplitude_deg = {}\ncycles = {}\nspeed_mps = {}\n", dynamic.amplitude_rad / kDeg,
@@ -54,7 +54,7 @@ void BenchPlan::save(const std::filesystem::path& file, const std::string& comme
   for (const nav::PlanPose& p : poses)
     out << fmt::format("\n[[poses]]\nphase = \"{}\"\nspeed_mps = {}\ntilt_deg = {}\nrot_deg = {}\ndwell_s = {}\n", p.phase,
                        p.pose.belt_speed_mps, p.pose.tilt_rad / kDeg, p.pose.rotation_rad / kDeg, p.dwell_s);
-  if (!out) throw std::runtime_error(file.string() + ": cannot write");
+  if (!out) throw std::runtime_error(to.string() + ": cannot write");
 }
 
 std::vector<nav::PlanPose> BenchPlan::poses_of(const std::string& phase) const {

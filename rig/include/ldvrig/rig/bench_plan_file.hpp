@@ -24,7 +24,7 @@ struct BenchPlan {
   DynamicCheckPlan dynamic;
 
   static BenchPlan load(const std::filesystem::path& file);
-  void save(const std::filesystem::path& file, const std::string& comment) const;
+  void save(const std::filesystem::path& to, const std::string& comment) const;
   std::vector<nav::PlanPose> poses_of(const std::string& phase) const;
 };
 
