@@ -8,6 +8,7 @@ add_library(ldvrig_nav
   src/csv_reader.cpp
   src/dead_reckoning.cpp
   src/drive_io.cpp
+  src/dynamic_check.cpp
   src/drive_simulator.cpp
   src/earth.cpp
   src/error_tracker.cpp

@@ -2,6 +2,7 @@
 // noise of the stated standard errors; the estimates must lie within their sigmas over seeds.
 #include "ldvrig/nav/bench_fit.hpp"
 #include "ldvrig/nav/bench_planner.hpp"
+#include "ldvrig/nav/dynamic_check.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -122,4 +123,26 @@ TEST(BenchPlanner, TransitionsFollowTheDynamics) {
   // 10 deg at 0.35 rad/s and 1 rad/s^2: a trapezoid of 0.85 s, plus settling.
   EXPECT_NEAR(transition_time({0, 0, 0}, {0, 10 * kDeg, 0}, d), 10 * kDeg / 0.35 + 0.35 + d.axis_settle_s, 1e-9);
   EXPECT_NEAR(transition_time({0, 0, 0}, {2.0, 0, 0}, d), 0.3 * std::log(2.0 / 0.002), 1e-9);
+}
+
+TEST(DynamicCheck, TheProbesSwingTheModelsSpeedStaysAndTheLatencyIsFound) {
+  const LdvModel dut({0.0, 0.3 * kDeg, -0.2 * kDeg, 0.0});
+  const double latency = 0.004;
+  const auto tilt_at = [](double t) { return 5 * kDeg * std::sin(2 * std::numbers::pi * 0.5 * t); };
+  std::vector<TimedProbeSpeeds> ldv;
+  std::vector<TimedAngle> encoder;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 2e-4);
+  for (int k = 0; k < 4000; ++k) {  // 4 s at 1 kHz
+    const double t = k * 1e-3;
+    ProbeSpeeds s = dut.probe_speeds(ldv_velocity_on_bench({1.0, tilt_at(t - latency), 0.0}));
+    s.v1 += noise(rng);
+    s.v2 += noise(rng);
+    ldv.push_back({t, s});
+    if (k % 5 == 0) encoder.push_back({t, tilt_at(t)});
+  }
+  const DynamicCheckResult r = analyse_dynamic_check(ldv, encoder, dut);
+  EXPECT_GT(r.probe1_swing_pct, 30.0);  // cos(75 deg) to cos(65 deg)
+  EXPECT_LT(r.speed_ripple_pct, 0.1);
+  EXPECT_NEAR(r.latency_s, latency, 0.0005);
 }
