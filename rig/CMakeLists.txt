@@ -16,10 +16,12 @@ add_library(ldvrig_rig
   src/bench_acquisition.cpp
   src/bench_plan_file.cpp
   src/heartbeat.cpp
+  src/html_report.cpp
   src/interrupt.cpp
   src/json_file.cpp
   src/ldv_capture.cpp
   src/outcome.cpp
+  src/procedures.cpp
   src/sqlite_result_store.cpp
   src/test_limits.cpp
   src/test_run.cpp
@@ -29,6 +31,7 @@ add_library(ldvrig_rig
   src/progress_bar.cpp
   src/stage.cpp
   src/station_config.cpp
+  src/svg_chart.cpp
 )
 target_include_directories(ldvrig_rig PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(ldvrig_rig PUBLIC ldvrig_nav ldvrig_registers ldvrig_firmware_host nlohmann_json::nlohmann_json fmt::fmt PRIVATE PkgConfig::LIBMODBUS tomlplusplus::tomlplusplus PkgConfig::SQLITE3 OpenSSL::Crypto)
@@ -40,8 +43,12 @@ add_executable(ldvrig
   app/main.cpp
   app/nav_commands.cpp
   app/paper_command.cpp
+  app/plan_command.cpp
+  app/procedure_commands.cpp
+  app/results_command.cpp
   app/sim_bench_command.cpp
   app/sim_drive_command.cpp
   app/simulated_bench.cpp
+  app/simulated_ldv_bench.cpp
 )
 target_link_libraries(ldvrig PRIVATE ldvrig_rig ldvrig_fixtures ldvrig_emulated_ldv CLI11::CLI11)

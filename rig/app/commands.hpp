@@ -30,6 +30,18 @@ void add_stage_command(CLI::App& app, const GlobalOptions& global);
 void add_belt_command(CLI::App& app, const GlobalOptions& global);
 void add_sim_bench_command(CLI::App& app, const GlobalOptions& global);
 void add_ldv_command(CLI::App& app, const GlobalOptions& global);
+void add_fat_command(CLI::App& app, const GlobalOptions& global);
+void add_checkout_command(CLI::App& app, const GlobalOptions& global);
+void add_results_command(CLI::App& app, const GlobalOptions& global);
+void add_plan_command(CLI::App& app, const GlobalOptions& global);
+
+// Where results go unless --db says otherwise: $XDG_DATA_HOME/ldvrig/results.db (~/.local/share/...).
+std::filesystem::path default_results_db();
+
+// A procedure ended FAIL, ERROR or ABORTED: main() exits with its code (the summary is printed).
+struct ProcedureOutcome {
+  int exit_code;
+};
 
 // Writes a simulated drive folder (CSV files and drive.json); returns drive.json's content.
 nlohmann::json run_sim_drive(const nav::ScenarioConfig& config, const std::filesystem::path& out,

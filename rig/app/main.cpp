@@ -13,13 +13,13 @@
 
 namespace {
 
-// An emulated LDV (--sim of the ldv commands) needs umockdev's preload in the process: run ldvrig
+// An emulated LDV (--sim of the ldv, fat and checkout commands) needs umockdev's preload: run ldvrig
 // again under umockdev-wrapper, once (LDVRIG_UNDER_UMOCKDEV marks the second run).
 void run_under_umockdev_if_emulating_usb(int argc, char** argv) {
   if (std::getenv("LDVRIG_UNDER_UMOCKDEV") != nullptr) return;
   bool usb = false, sim = false;
   for (int i = 1; i < argc; ++i) {
-    usb = usb || std::strcmp(argv[i], "ldv") == 0;
+    for (const char* command : {"ldv", "fat", "checkout"}) usb = usb || std::strcmp(argv[i], command) == 0;
     sim = sim || std::strcmp(argv[i], "--sim") == 0;
   }
   if (!usb || !sim) return;
@@ -62,6 +62,10 @@ int main(int argc, char** argv) {
   ldvrig::app::add_belt_command(app, global);
   ldvrig::app::add_sim_bench_command(app, global);
   ldvrig::app::add_ldv_command(app, global);
+  ldvrig::app::add_fat_command(app, global);
+  ldvrig::app::add_checkout_command(app, global);
+  ldvrig::app::add_results_command(app, global);
+  ldvrig::app::add_plan_command(app, global);
 
   ldvrig::rig::install_interrupt_handlers();
   try {
@@ -69,6 +73,8 @@ int main(int argc, char** argv) {
   } catch (const ldvrig::rig::Aborted& e) {
     std::fprintf(stderr, "ldvrig: aborted: %s; the belt and the stage were stopped\n", e.what());
     return 3;
+  } catch (const ldvrig::app::ProcedureOutcome& o) {
+    return o.exit_code;
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,126 @@
+// ldvrig fat and ldvrig checkout: the bench procedures, against a station and a real LDV, or with
+// --sim against the whole simulated bench (stage and belt over Modbus TCP on loopback, the LDV
+// emulated under umockdev: main() re-runs ldvrig under umockdev-wrapper for it).
+#include <fmt/format.h>
+
+#include <cstdlib>
+
+#include "commands.hpp"
+#include "ldvrig/rig/procedures.hpp"
+#include "ldvrig/rig/progress_bar.hpp"
+#include "simulated_ldv_bench.hpp"
+
+namespace ldvrig::app {
+
+namespace {
+
+namespace fw = firmware_iface;
+const std::filesystem::path kFixtures = LDVRIG_FIXTURES_DIR;
+
+struct ProcedureArgs {
+  std::optional<std::filesystem::path> station;
+  bool sim = false;
+  std::optional<std::string> serial;
+  std::filesystem::path plan, limits = kFixtures / "limits" / "fat-limits.toml", out, db = default_results_db();
+  std::string operator_name = std::getenv("USER") ? std::getenv("USER") : "unknown";
+  std::optional<std::filesystem::path> calib;
+  SimulatedDut dut;
+};
+
+void add_procedure_options(CLI::App* cmd, ProcedureArgs& a) {
+  auto* st = cmd->add_option("--station", a.station, "Station configuration (TOML)")->check(CLI::ExistingFile);
+  auto* sim = cmd->add_flag("--sim", a.sim, "On the simulated bench: stage and belt over Modbus TCP on loopback, an emulated LDV");
+  st->excludes(sim);
+  cmd->add_option("--serial", a.serial, "The LDV with this serial number (default: the first found)");
+  cmd->add_option("--plan", a.plan, "Bench plan (TOML)")->check(CLI::ExistingFile)->capture_default_str();
+  cmd->add_option("--limits", a.limits, "Limits file (TOML)")->check(CLI::ExistingFile)->capture_default_str();
+  cmd->add_option("--out", a.out, "Folder for the record, the raw captures and the report")->required();
+  cmd->add_option("--db", a.db, "Results database (SQLite)")->capture_default_str();
+  cmd->add_option("--operator", a.operator_name, "Who runs the test, for the record")->capture_default_str();
+  add_simulated_dut_options(cmd, a.dut);
+}
+
+void print_summary(const rig::ProcedureResult& r, const std::string& verdict) {
+  fmt::print("\n{:<30} {:>12} {:<6} {:>10} {:>10}  {}\n", "measurement", "value", "unit", "low", "high", "outcome");
+  const auto limit = [](const std::optional<double>& v) { return v ? fmt::format("{:.6g}", *v) : std::string("-"); };
+  for (const rig::Measurement& m : r.measurements)
+    fmt::print("{:<30} {:>12} {:<6} {:>10} {:>10}  {}\n", m.name, m.value ? fmt::format("{:.6g}", *m.value) : "-", m.unit,
+               limit(m.low), limit(m.high), to_string(m.outcome));
+  fmt::print("\n{}: {}{}\n", verdict, to_string(r.outcome), r.why.empty() ? "" : " (" + r.why + ")");
+  fmt::print("record:   {}\nreport:   {}\n", r.record.string(), r.report.string());
+  if (!r.calibration.empty()) fmt::print("calib:    {}\n", r.calibration.string());
+}
+
+// Opens the bench and the LDV (real or simulated), runs the procedure, prints the summary, and
+// turns the outcome into the exit code.
+void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const std::string& verdict_label,
+                   const std::function<rig::ProcedureResult(rig::ProcedureSetup&)>& procedure) {
+  if (!a.sim && !a.station) throw std::invalid_argument("say which bench: --station FILE or --sim");
+  std::unique_ptr<SimulatedLdvBench> sim;
+  if (a.sim) sim = std::make_unique<SimulatedLdvBench>(a.dut);
+  const rig::StationConfig station = sim ? sim->station() : rig::StationConfig::load(*a.station);
+  const rig::BenchPlan plan = rig::BenchPlan::load(a.plan);
+  const rig::TestLimits limits = rig::TestLimits::load(a.limits);
+  std::filesystem::create_directories(a.db.parent_path().empty() ? "." : a.db.parent_path());
+  const std::unique_ptr<rig::ResultStore> store = rig::open_sqlite_store(a.db);
+  fw::UsbContext usb;
+  fw::LdvDevice ldv(usb, a.serial);
+  rig::BenchSession session(station);
+  rig::ProgressBar bar(verdict_label + " " + ldv.identity().serial, !global.quiet);
+  rig::ProcedureSetup setup{session, ldv, plan, limits, *store, a.out, a.operator_name, global.command_line,
+                            [&](double f, const std::string& doing) { bar.update(f, doing); }};
+  const rig::ProcedureResult r = procedure(setup);
+  bar.finish();
+  print_summary(r, verdict_label);
+  fmt::print("database: {} (run {})\n", std::filesystem::absolute(a.db).string(), r.run_id);
+  std::fflush(stdout);
+  if (r.outcome != rig::TestOutcome::kPass) throw ProcedureOutcome(rig::exit_code(r.outcome));
+}
+
+}  // namespace
+
+std::filesystem::path default_results_db() {
+  const char* data = std::getenv("XDG_DATA_HOME");
+  const char* home = std::getenv("HOME");
+  const std::filesystem::path base = data ? data : home ? std::filesystem::path(home) / ".local" / "share" : ".";
+  return base / "ldvrig" / "results.db";
+}
+
+void add_fat_command(CLI::App& app, const GlobalOptions& global) {
+  auto a = std::make_shared<ProcedureArgs>();
+  a->plan = kFixtures / "plans" / "fat.toml";
+  CLI::App* cmd = app.add_subcommand(
+      "fat", "Factory acceptance test of an LDV: identify, signal health at rest and at speed, zero-speed output,\n"
+             "speed linearity in both directions, tilt and rotation sweeps, the bench fit of dtheta1, dtheta2, scale\n"
+             "and the fixture's yaw, the dynamic check with the LDV's latency, limits; writes record.json, report.html,\n"
+             "calib.json and the raw captures into --out, and a row into the results database.\n"
+             "Exit code 0 PASS, 1 FAIL, 2 ERROR, 3 ABORTED.");
+  add_procedure_options(cmd, *a);
+  cmd->callback([a, &global] {
+    run_procedure(*a, global, "FAT", [](rig::ProcedureSetup& s) {
+      rig::ProcedureResult r = rig::run_fat(s);
+      if (std::filesystem::exists(s.out_dir / "calib.json")) r.calibration = s.out_dir / "calib.json";
+      return r;
+    });
+  });
+}
+
+void add_checkout_command(CLI::App& app, const GlobalOptions& global) {
+  auto a = std::make_shared<ProcedureArgs>();
+  a->plan = kFixtures / "plans" / "checkout.toml";
+  CLI::App* cmd = app.add_subcommand(
+      "checkout", "Pre-drive checkout: a short plan (under a minute) that checks a stored calibration against the\n"
+                  "stage truth: the probes' outputs against the calibration's prediction, and a refit against the stored\n"
+                  "parameters. Says GO (exit 0) or NO-GO (exit 1); writes record.json and report.html into --out.");
+  add_procedure_options(cmd, *a);
+  cmd->add_option("--calib", a->calib, "The stored calibration (calib.json of the FAT)")->required()->check(CLI::ExistingFile);
+  cmd->callback([a, &global] {
+    run_procedure(*a, global, "CHECKOUT", [a](rig::ProcedureSetup& s) {
+      rig::ProcedureResult r = rig::run_checkout(s, *a->calib);
+      fmt::print("{}\n", r.outcome == rig::TestOutcome::kPass ? "GO: the stored calibration holds" : "NO-GO: do not drive with this calibration");
+      return r;
+    });
+  });
+}
+
+}  // namespace ldvrig::app

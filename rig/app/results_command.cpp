@@ -1,0 +1,145 @@
+// ldvrig results list|show|export: the results database, by DUT serial, station, date and outcome.
+#include <fmt/format.h>
+
+#include <fstream>
+
+#include "commands.hpp"
+#include "ldvrig/rig/result_store.hpp"
+
+namespace ldvrig::app {
+
+namespace {
+
+struct ResultsArgs {
+  std::filesystem::path db = default_results_db();
+  rig::RunFilter filter;
+  bool json = false;
+  std::string run_id, format = "csv";
+  std::optional<std::filesystem::path> out;
+};
+
+void add_filter_options(CLI::App* cmd, ResultsArgs& a) {
+  cmd->add_option("--db", a.db, "Results database (SQLite)")->capture_default_str();
+  cmd->add_option("--serial", a.filter.serial, "Only this DUT serial number");
+  cmd->add_option("--station", a.filter.station, "Only this station id");
+  cmd->add_option("--outcome", a.filter.outcome, "Only this outcome")->check(CLI::IsMember({"PASS", "FAIL", "ERROR", "TIMEOUT", "ABORTED"}));
+  cmd->add_option("--kind", a.filter.kind, "Only this procedure")->check(CLI::IsMember({"fat", "checkout"}));
+  cmd->add_option("--since", a.filter.since, "Started at or after (ISO 8601, UTC: 2026-12-01 or 2026-12-01T08:00:00Z)");
+  cmd->add_option("--until", a.filter.until, "Started at or before (ISO 8601, UTC)");
+}
+
+nlohmann::json run_json(const rig::RunSummary& r) {
+  return {{"id", r.info.id}, {"kind", r.info.kind}, {"dut_serial", r.info.dut_serial}, {"station_id", r.info.station_id},
+          {"operator", r.info.operator_name}, {"started", r.info.started}, {"ended", r.ended},
+          {"outcome", r.outcome.empty() ? "(running or interrupted)" : r.outcome}, {"record", r.info.record_path}};
+}
+
+std::unique_ptr<rig::ResultStore> open_existing(const std::filesystem::path& db) {
+  if (!std::filesystem::exists(db)) throw std::runtime_error(db.string() + ": no results database (a fat or checkout run makes one; --db names another)");
+  return rig::open_sqlite_store(db);
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+void add_results_command(CLI::App& app, const GlobalOptions&) {
+  CLI::App* results = app.add_subcommand("results", "The results database: list runs, show one, export measurements");
+  results->require_subcommand(1);
+
+  auto la = std::make_shared<ResultsArgs>();
+  CLI::App* list = results->add_subcommand("list", "List runs (filters: --serial, --station, --outcome, --kind, --since, --until)");
+  add_filter_options(list, *la);
+  list->add_flag("--json", la->json, "Print JSON");
+  list->callback([la] {
+    const auto store = open_existing(la->db);
+    const auto runs = store->runs(la->filter);
+    if (la->json) {
+      nlohmann::json j = nlohmann::json::array();
+      for (const auto& r : runs) j.push_back(run_json(r));
+      fmt::print("{}\n", j.dump(2));
+      return;
+    }
+    fmt::print("{:<44} {:<9} {:<14} {:<12} {:<21} {}\n", "run", "kind", "DUT", "station", "started", "outcome");
+    for (const auto& r : runs)
+      fmt::print("{:<44} {:<9} {:<14} {:<12} {:<21} {}\n", r.info.id, r.info.kind, r.info.dut_serial, r.info.station_id, r.info.started,
+                 r.outcome.empty() ? "(unfinished)" : r.outcome);
+    fmt::print("{} runs\n", runs.size());
+  });
+
+  auto sa = std::make_shared<ResultsArgs>();
+  CLI::App* show = results->add_subcommand("show", "Show one run: its phases and measurements");
+  show->add_option("run", sa->run_id, "Run id (from results list)")->required();
+  show->add_option("--db", sa->db, "Results database (SQLite)")->capture_default_str();
+  show->add_flag("--json", sa->json, "Print JSON");
+  show->callback([sa] {
+    const auto store = open_existing(sa->db);
+    rig::RunFilter all;
+    std::optional<rig::RunSummary> run;
+    for (const auto& r : store->runs(all))
+      if (r.info.id == sa->run_id) run = r;
+    if (!run) throw std::runtime_error(sa->db.string() + ": no run '" + sa->run_id + "'");
+    nlohmann::json j = run_json(*run);
+    for (const rig::PhaseRecord& p : store->phases(sa->run_id)) {
+      nlohmann::json ms = nlohmann::json::array();
+      for (const rig::Measurement& m : p.measurements)
+        ms.push_back({{"name", m.name}, {"value", m.value ? nlohmann::json(*m.value) : nlohmann::json(nullptr)}, {"unit", m.unit},
+                      {"low", m.low ? nlohmann::json(*m.low) : nlohmann::json(nullptr)},
+                      {"high", m.high ? nlohmann::json(*m.high) : nlohmann::json(nullptr)}, {"outcome", to_string(m.outcome)}});
+      j["phases"].push_back({{"name", p.name}, {"outcome", to_string(p.outcome)}, {"error", p.error}, {"measurements", ms}});
+    }
+    if (sa->json) {
+      fmt::print("{}\n", j.dump(2));
+      return;
+    }
+    fmt::print("{} {} of {} at {}: {}\n", run->info.kind, run->info.id, run->info.dut_serial, run->info.station_id, j["outcome"].get<std::string>());
+    for (const auto& p : j["phases"]) {
+      fmt::print("  {:<20} {}{}\n", p["name"].get<std::string>(), p["outcome"].get<std::string>(),
+                 p["error"].get<std::string>().empty() ? "" : ": " + p["error"].get<std::string>());
+      for (const auto& m : p["measurements"])
+        fmt::print("      {:<30} {:>12} {:<6} {}\n", m["name"].get<std::string>(), m["value"].dump(), m["unit"].get<std::string>(),
+                   m["outcome"].get<std::string>());
+    }
+  });
+
+  auto ea = std::make_shared<ResultsArgs>();
+  CLI::App* exp = results->add_subcommand("export", "Export the measurements of the runs that pass the filters, as CSV or JSON");
+  add_filter_options(exp, *ea);
+  exp->add_option("--format", ea->format, "csv or json")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
+  exp->add_option("--out", ea->out, "Output file (default: standard output)");
+  exp->callback([ea] {
+    const auto store = open_existing(ea->db);
+    std::string text;
+    nlohmann::json j = nlohmann::json::array();
+    if (ea->format == "csv") text = "run,kind,dut_serial,station_id,started,run_outcome,phase,measurement,value,unit,low,high,outcome\n";
+    for (const auto& r : store->runs(ea->filter)) {
+      for (const rig::PhaseRecord& p : store->phases(r.info.id)) {
+        for (const rig::Measurement& m : p.measurements) {
+          const auto num = [](const std::optional<double>& v) { return v ? fmt::format("{:.9g}", *v) : std::string(); };
+          if (ea->format == "csv") {
+            text += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_field(r.info.id), r.info.kind, csv_field(r.info.dut_serial),
+                                csv_field(r.info.station_id), r.info.started, r.outcome, p.name, m.name, num(m.value), m.unit,
+                                num(m.low), num(m.high), to_string(m.outcome));
+          } else {
+            j.push_back({{"run", r.info.id}, {"dut_serial", r.info.dut_serial}, {"station_id", r.info.station_id}, {"started", r.info.started},
+                         {"phase", p.name}, {"measurement", m.name}, {"value", m.value ? nlohmann::json(*m.value) : nlohmann::json(nullptr)},
+                         {"unit", m.unit}, {"outcome", to_string(m.outcome)}});
+          }
+        }
+      }
+    }
+    if (ea->format == "json") text = j.dump(2) + "\n";
+    if (!ea->out) {
+      fmt::print("{}", text);
+      return;
+    }
+    std::ofstream(*ea->out) << text;
+  });
+}
+
+}  // namespace ldvrig::app

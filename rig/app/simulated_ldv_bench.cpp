@@ -1,0 +1,35 @@
+#include "simulated_ldv_bench.hpp"
+
+#include <CLI/CLI.hpp>
+#include <numbers>
+
+namespace ldvrig::app {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+}
+
+SimulatedLdvBench::SimulatedLdvBench(const SimulatedDut& d) {
+  fixtures::LdvDut dut;
+  dut.serial = d.serial;
+  dut.dtheta1_rad = d.dtheta1_deg * kDeg;
+  dut.dtheta2_rad = d.dtheta2_deg * kDeg;
+  dut.scale = d.scale;
+  dut.latency_s = d.latency_ms * 1e-3;
+  const double yaw = d.fixture_yaw_deg * kDeg;
+  ldv_ = std::make_unique<fixtures::EmulatedLdv>(dut, [this, yaw](double) {
+    return nav::BenchPose{bench_.belt().surface_speed(), bench_.stage().true_position("tilt"),
+                          bench_.stage().true_position("rotation") + yaw};
+  });
+}
+
+void add_simulated_dut_options(CLI::App* cmd, SimulatedDut& d) {
+  cmd->add_option("--sim-dut-dtheta1-deg", d.dtheta1_deg, "--sim: the DUT's true theta_1 - theta_d")->capture_default_str();
+  cmd->add_option("--sim-dut-dtheta2-deg", d.dtheta2_deg, "--sim: the DUT's true theta_2 - theta_d")->capture_default_str();
+  cmd->add_option("--sim-dut-scale", d.scale, "--sim: the DUT's true scale error")->capture_default_str();
+  cmd->add_option("--sim-dut-latency-ms", d.latency_ms, "--sim: the DUT's output latency")->capture_default_str();
+  cmd->add_option("--sim-fixture-yaw-deg", d.fixture_yaw_deg, "--sim: the fixture's yaw zero offset")->capture_default_str();
+  cmd->add_option("--sim-dut-serial", d.serial, "--sim: the DUT's serial number")->capture_default_str();
+}
+
+}  // namespace ldvrig::app

@@ -1,0 +1,36 @@
+#pragma once
+// The whole simulated bench of `ldvrig fat --sim` and `ldvrig checkout --sim`: the simulated stage
+// and belt over Modbus TCP on loopback, and an emulated LDV (umockdev) whose frames come from their
+// truth (the belt's surface speed, the stage's true angles, the fixture's yaw zero offset) and the
+// DUT's true parameters. The host reaches them through the same drivers as real hardware.
+#include <memory>
+
+#include <CLI/CLI.hpp>
+
+#include "ldvrig/fixtures/emulated_ldv.hpp"
+#include "simulated_bench.hpp"
+
+namespace ldvrig::app {
+
+struct SimulatedDut {
+  double dtheta1_deg = 0.35, dtheta2_deg = -0.22, scale = 0.0015;
+  double fixture_yaw_deg = 0.25;  // the rotation encoder's zero against the belt
+  double latency_ms = 2.0;
+  std::string serial = "LDV-SIM-0001";
+};
+
+class SimulatedLdvBench {
+ public:
+  explicit SimulatedLdvBench(const SimulatedDut& dut);
+  const rig::StationConfig& station() const { return bench_.station(); }
+  SimulatedBench& bench() { return bench_; }
+
+ private:
+  SimulatedBench bench_;
+  std::unique_ptr<fixtures::EmulatedLdv> ldv_;
+};
+
+// Adds the --sim-dut-* options of the simulated DUT to a command.
+void add_simulated_dut_options(CLI::App* cmd, SimulatedDut& dut);
+
+}  // namespace ldvrig::app

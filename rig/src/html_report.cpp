@@ -1,0 +1,160 @@
+#include "ldvrig/rig/html_report.hpp"
+
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "ldvrig/rig/svg_chart.hpp"
+
+namespace ldvrig::rig {
+
+namespace {
+
+using nlohmann::json;
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string text(const json& j) { return j.is_string() ? j.get<std::string>() : j.is_null() ? "" : j.dump(); }
+std::string number(const json& j) { return j.is_number() ? fmt::format("{:.6g}", j.get<double>()) : ""; }
+
+// The poses of a record: the bench fit's (with predictions) or the checkout's prediction check.
+json poses_of(const json& record) {
+  for (const char* phase : {"bench_fit", "prediction_check"})
+    for (const json& p : record["phases"])
+      if (p["name"] == phase && p["data"].contains("poses")) return p["data"]["poses"];
+  return json::array();
+}
+
+const json* phase_data(const json& record, const std::string& name) {
+  for (const json& p : record["phases"])
+    if (p["name"] == name) return &p["data"];
+  return nullptr;
+}
+
+std::string plots(const json& record) {
+  std::string out;
+  const json poses = poses_of(record);
+  if (!poses.empty()) {
+    ChartSeries v1{"v1 measured", "#1f77b4", {}, false}, v2{"v2 measured", "#d62728", {}, false};
+    ChartSeries p1{"v1 model", "#1f77b4", {}, true}, p2{"v2 model", "#d62728", {}, true};
+    ChartSeries fit1{"probe 1", "#1f77b4", {}, false}, fit2{"probe 2", "#d62728", {}, false}, diagonal{"y = x", "#999999", {}, true};
+    ChartSeries r1{"probe 1", "#1f77b4", {}, true}, r2{"probe 2", "#d62728", {}, true};
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const json& p = poses[i];
+      const auto x = static_cast<double>(i);
+      v1.points.emplace_back(x, p["v1"]);
+      v2.points.emplace_back(x, p["v2"]);
+      p1.points.emplace_back(x, p["predicted_v1"]);
+      p2.points.emplace_back(x, p["predicted_v2"]);
+      fit1.points.emplace_back(p["predicted_v1"], p["v1"]);
+      fit2.points.emplace_back(p["predicted_v2"], p["v2"]);
+      r1.points.emplace_back(x, (p["v1"].get<double>() - p["predicted_v1"].get<double>()) * 1e3);
+      r2.points.emplace_back(x, (p["v2"].get<double>() - p["predicted_v2"].get<double>()) * 1e3);
+      lo = std::min({lo, p["predicted_v1"].get<double>(), p["predicted_v2"].get<double>()});
+      hi = std::max({hi, p["predicted_v1"].get<double>(), p["predicted_v2"].get<double>()});
+    }
+    diagonal.points = {{lo, lo}, {hi, hi}};
+    out += svg_chart("Probe outputs per pose", "pose", "line-of-sight speed (m/s)", {v1, v2, p1, p2});
+    out += svg_chart("Fit against the truth: measured against the model at the encoders' pose", "model (m/s)", "measured (m/s)",
+                     {diagonal, fit1, fit2});
+    out += svg_chart("Residuals per pose", "pose", "measured - model (mm/s)", {r1, r2});
+  }
+  if (const json* lin = phase_data(record, "speed_linearity"); lin && lin->contains("poses")) {
+    ChartSeries a{"v1", "#1f77b4", {}, true}, b{"v2", "#d62728", {}, true};
+    for (const json& p : (*lin)["poses"]) {
+      a.points.emplace_back(p["speed_mps"], p["v1"]);
+      b.points.emplace_back(p["speed_mps"], p["v2"]);
+    }
+    out += svg_chart("Speed linearity", "belt speed from the encoder (m/s)", "line-of-sight speed (m/s)", {a, b});
+  }
+  if (const json* dyn = phase_data(record, "dynamic_check"); dyn && dyn->contains("series_t_v1_v2_speed")) {
+    ChartSeries a{"v1", "#1f77b4", {}, true}, b{"v2", "#d62728", {}, true}, c{"2D model speed", "#2ca02c", {}, true};
+    for (const json& p : (*dyn)["series_t_v1_v2_speed"]) {
+      a.points.emplace_back(p[0], p[1]);
+      b.points.emplace_back(p[0], p[2]);
+      c.points.emplace_back(p[0], p[3]);
+    }
+    ChartSeries tilt{"tilt encoder", "#9467bd", {}, true};
+    for (const json& p : (*dyn)["tilt_t_deg"]) tilt.points.emplace_back(p[0], p[1]);
+    out += svg_chart("Dynamic check: each probe swings with the tilt, the 2D model's speed stays", "time (s)", "speed (m/s)", {a, b, c});
+    out += svg_chart("Dynamic check: the tilt axis", "time (s)", "tilt (deg)", {tilt});
+  }
+  return out;
+}
+
+}  // namespace
+
+void write_html_report(const json& r, const std::filesystem::path& file) {
+  const std::string outcome = text(r["outcome"]);
+  std::string rows;
+  for (const json& m : r["measurements"]) {
+    const std::string o = m["outcome"];
+    rows += fmt::format("<tr class=\"{}\"><td>{}</td><td>{}</td><td class=\"n\">{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td></tr>\n",
+                        o == "PASS" ? "pass" : o == "MARGINAL" ? "marginal" : "fail", escape(m["name"]), escape(m["phase"]),
+                        number(m["value"]), escape(m["unit"]), number(m["low"]), number(m["high"]), o);
+  }
+  std::string phases;
+  for (const json& p : r["phases"])
+    phases += fmt::format("<li><b>{}</b> {}{}</li>", escape(p["name"]), text(p["outcome"]),
+                          p["error"].is_null() ? "" : ": " + escape(text(p["error"])));
+  std::string captures;
+  for (const json& c : r["captures"])
+    captures += fmt::format("<li><code>{}</code> ({} bytes, sha256 <code>{}</code>): {}</li>", escape(text(c["file"])), text(c["bytes"]),
+                            text(c["sha256"]), escape(text(c["what"])));
+  const std::string html = fmt::format(R"(<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{kind} {serial}: {outcome}</title>
+<style>
+body {{ font-family: sans-serif; margin: 2em; color: #222; max-width: 1000px; }}
+#verdict {{ font-size: 2.4em; font-weight: bold; padding: 0.3em 0.6em; display: inline-block; border-radius: 6px; color: white; }}
+#verdict.PASS {{ background: #2e7d32; }} #verdict.FAIL {{ background: #c62828; }} #verdict.ERROR, #verdict.TIMEOUT, #verdict.ABORTED {{ background: #ef6c00; }}
+table {{ border-collapse: collapse; margin: 1em 0; }} td, th {{ border: 1px solid #ccc; padding: 3px 8px; }} td.n {{ text-align: right; }}
+tr.fail {{ background: #ffebee; }} tr.marginal {{ background: #fff8e1; }}
+svg.chart {{ width: 100%; max-width: 640px; display: block; margin: 1em 0; }}
+.grid {{ stroke: #eee; }} .tick {{ font-size: 10px; fill: #555; }} .label {{ font-size: 11px; }} .title {{ font-size: 13px; font-weight: bold; }}
+</style></head><body>
+<div id="verdict" class="{outcome}">{outcome}</div>
+<p>{why}</p>
+<h1>{kind} of LDV {serial}</h1>
+<p>Station {station}, operator {operator}; {started} to {ended}. ldvrig {version} ({commit}{dirty}). Limits {limits} v{limits_version}, sha256 <code>{limits_sha}</code>.</p>
+<h2>Phases</h2><ul>{phases}</ul>
+<h2>Measurements</h2>
+<label><input type="checkbox" id="only-failed"> only what did not pass</label>
+<table id="measurements"><thead><tr><th>measurement</th><th>phase</th><th>value</th><th>unit</th><th>low</th><th>high</th><th>outcome</th></tr></thead>
+<tbody>
+{rows}</tbody></table>
+<h2>Plots</h2>
+{plots}
+<h2>Raw captures</h2><ul>{captures}</ul>
+<script>
+document.getElementById('only-failed').addEventListener('change', function (e) {{
+  document.querySelectorAll('#measurements tbody tr.pass').forEach(function (row) {{ row.hidden = e.target.checked; }});
+}});
+</script>
+</body></html>
+)",
+      fmt::arg("kind", escape(text(r["kind"]))), fmt::arg("serial", escape(text(r["dut"]["serial"]))), fmt::arg("outcome", escape(outcome)),
+      fmt::arg("why", escape(text(r.value("ended_because", json())))), fmt::arg("station", escape(text(r["station"]["id"]))),
+      fmt::arg("operator", escape(text(r["operator"]))), fmt::arg("started", text(r["started"])), fmt::arg("ended", text(r["ended"])),
+      fmt::arg("version", text(r["software"]["version"])), fmt::arg("commit", text(r["software"]["commit"])),
+      fmt::arg("dirty", r["software"]["dirty"].get<bool>() ? ", dirty" : ""), fmt::arg("limits", escape(text(r["limits"]["name"]))),
+      fmt::arg("limits_version", escape(text(r["limits"]["version"]))), fmt::arg("limits_sha", text(r["limits"]["sha256"])),
+      fmt::arg("phases", phases), fmt::arg("rows", rows), fmt::arg("plots", plots(r)), fmt::arg("captures", captures));
+  std::ofstream out(file);
+  out << html;
+  if (!out) throw std::runtime_error(file.string() + ": cannot write");
+}
+
+}  // namespace ldvrig::rig

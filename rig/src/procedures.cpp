@@ -1,0 +1,286 @@
+#include "ldvrig/rig/procedures.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "ldvrig/nav/dynamic_check.hpp"
+#include "ldvrig/rig/bench_acquisition.hpp"
+#include "ldvrig/rig/drive_metadata.hpp"
+#include "ldvrig/rig/html_report.hpp"
+#include "ldvrig/rig/interrupt.hpp"
+#include "ldvrig/rig/json_file.hpp"
+
+namespace ldvrig::rig {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+nlohmann::json identity_json(const firmware_iface::Identity& id) {
+  return {{"serial", id.serial}, {"firmware_version", id.firmware_version}, {"hardware_revision", id.hardware_revision},
+          {"protocol", fmt::format("{}.{}", id.protocol_major, id.protocol_minor)}, {"wavelength_nm", id.wavelength_nm},
+          {"design_inclination_deg", id.design_inclination_deg}};
+}
+
+nlohmann::json station_json(const StationConfig& c) {
+  const auto device = [](const DeviceConfig& d) {
+    return nlohmann::json{{"name", d.link.device_name}, {"map", d.map.string()}, {"unit_id", d.link.unit_id},
+                          {"where", d.link.transport == LinkConfig::Transport::kTcp ? d.link.host + ":" + std::to_string(d.link.port)
+                                                                                    : d.link.serial_port}};
+  };
+  return {{"file", c.file.string()}, {"id", c.id}, {"stage", device(c.stage)}, {"belt", device(c.belt)},
+          {"limits", {{"tilt_deg", {c.tilt.min_rad / kDeg, c.tilt.max_rad / kDeg}},
+                      {"rotation_deg", {c.rotation.min_rad / kDeg, c.rotation.max_rad / kDeg}},
+                      {"belt_max_speed_mps", c.belt_limits.max_speed_mps}}}};
+}
+
+nlohmann::json pose_json(const PoseCapture& c, const std::optional<nav::BenchParameters>& fitted = std::nullopt) {
+  const nav::BenchObservation& o = c.observation;
+  nlohmann::json j{{"index", c.index}, {"phase", c.planned.phase}, {"speed_mps", o.pose.belt_speed_mps},
+                   {"tilt_deg", o.pose.tilt_rad / kDeg}, {"rot_deg", o.pose.rotation_rad / kDeg}, {"v1", o.v1}, {"v2", o.v2},
+                   {"sigma_v1", o.sigma_v1}, {"sigma_v2", o.sigma_v2}, {"frames", c.frames}, {"flagged", c.flagged},
+                   {"quality_min", c.quality_min}};
+  if (fitted) {
+    const nav::ProbeSpeeds p = nav::predict_bench(*fitted, o.pose);
+    j["predicted_v1"] = p.v1;
+    j["predicted_v2"] = p.v2;
+  }
+  return j;
+}
+
+// Runs a procedure's phases, then whatever ended it, brings the bench to rest and ends the run.
+ProcedureResult conclude(ProcedureSetup& s, TestRun& run, BenchAcquisition& acq, const std::function<void()>& phases) {
+  ProcedureResult r;
+  std::optional<TestOutcome> ended_by;
+  try {
+    phases();
+    acq.home();
+  } catch (const Aborted& e) {
+    ended_by = TestOutcome::kAborted;
+    r.why = e.what();
+  } catch (const std::exception& e) {
+    ended_by = TestOutcome::kError;
+    r.why = e.what();
+  }
+  if (ended_by) {
+    for (const std::string& e : s.bench.safe_stop()) r.why += "; emergency stop: " + e;
+  }
+  run.add_capture(acq.frames_file(), "every LDV frame of the run, with the pose it belongs to (-1 between poses)");
+  run.add_capture(acq.encoders_file(), "every encoder sample of the run");
+  r.outcome = run.finish(ended_by, r.why);
+  r.run_id = run.id();
+  r.record = run.record_path();
+  r.measurements = run.measurements();
+  r.report = s.out_dir / "report.html";
+  write_html_report(run.record(), r.report);
+  return r;
+}
+
+Traceability trace_of(const ProcedureSetup& s) {
+  Traceability t;
+  t.dut_serial = s.ldv.identity().serial;
+  t.dut_firmware = s.ldv.identity().firmware_version;
+  t.station_id = s.bench.config().id;
+  t.operator_name = s.operator_name;
+  t.command_line = s.command_line;
+  t.dut = identity_json(s.ldv.identity());
+  t.station = station_json(s.bench.config());
+  return t;
+}
+
+// Captures the plan's poses of one phase; reports progress pose by pose.
+std::vector<PoseCapture> capture_phase(ProcedureSetup& s, BenchAcquisition& acq, const std::string& phase, int& done, int total,
+                                       Phase& p) {
+  std::vector<PoseCapture> out;
+  int quality = 255;
+  for (const nav::PlanPose& pose : s.plan.poses_of(phase)) {
+    s.progress(static_cast<double>(done) / total, phase);
+    out.push_back(acq.dwell(pose));
+    quality = std::min(quality, out.back().quality_min);
+    p.data()["poses"].push_back(pose_json(out.back()));
+    ++done;
+  }
+  p.data()["quality_min"] = quality;
+  return out;
+}
+
+// The bench fit of the captures into the phase's data; with fat_limits, measured against the FAT's.
+nav::BenchFit fit_and_measure(const std::vector<PoseCapture>& captures, Phase& p, bool fat_limits) {
+  std::vector<nav::BenchObservation> obs;
+  for (const PoseCapture& c : captures) obs.push_back(c.observation);
+  const nav::BenchFit fit = nav::fit_bench(obs);
+  const nav::BenchParameters& f = fit.parameters;
+  double sum_sq = 0;
+  for (const nav::ProbeSpeeds& r : fit.residuals) sum_sq += r.v1 * r.v1 + r.v2 * r.v2;
+  const Eigen::VectorXd crb = nav::bench_cramer_rao(obs, f);
+  nlohmann::json poses = nlohmann::json::array();
+  for (const PoseCapture& c : captures) poses.push_back(pose_json(c, f));
+  p.data() = {{"dtheta1_deg", f.dtheta1 / kDeg}, {"dtheta2_deg", f.dtheta2 / kDeg}, {"scale", f.scale1},
+              {"yaw_offset_deg", f.yaw_offset / kDeg}, {"dtheta1_sigma_deg", fit.sigma("dtheta1") / kDeg},
+              {"dtheta2_sigma_deg", fit.sigma("dtheta2") / kDeg}, {"scale_sigma", fit.sigma("scale")},
+              {"yaw_offset_sigma_deg", fit.sigma("yaw_offset") / kDeg}, {"crb_dtheta1_deg", crb[0] / kDeg},
+              {"crb_dtheta2_deg", crb[1] / kDeg}, {"chi2", fit.chi2}, {"dof", fit.dof}, {"poses", poses},
+              {"observability", "phi_mz is not observable on the bench (it needs the IMU on the vehicle); the dthetas are "
+                                "relative to the tilt stage's zero"}};
+  if (fat_limits) {
+    p.measure("dtheta1_deg", f.dtheta1 / kDeg);
+    p.measure("dtheta2_deg", f.dtheta2 / kDeg);
+    p.measure("scale", f.scale1);
+    p.measure("yaw_offset_deg", f.yaw_offset / kDeg);
+    p.measure("dtheta1_sigma_deg", fit.sigma("dtheta1") / kDeg);
+    p.measure("dtheta2_sigma_deg", fit.sigma("dtheta2") / kDeg);
+    p.measure("fit_residual_rms_mps", std::sqrt(sum_sq / (2.0 * static_cast<double>(captures.size()))));
+  }
+  return fit;
+}
+
+}  // namespace
+
+ProcedureResult run_fat(ProcedureSetup& s) {
+  TestRun run("fat", trace_of(s), s.limits, s.store, s.out_dir);
+  BenchAcquisition acq(s.bench, s.ldv, s.plan.rate_hz, s.out_dir);
+  const int total = static_cast<int>(s.plan.poses.size()) + 4;
+  int done = 0;
+  std::optional<nav::BenchFit> fit;
+  return conclude(s, run, acq, [&] {
+    run.phase("identify", [&](Phase& p) {
+      p.measure("protocol_major", s.ldv.identity().protocol_major);
+      p.data() = identity_json(s.ldv.identity());
+      s.progress(0.0, "homing the stage");
+      acq.home();
+    });
+    PoseCapture rest, moving;
+    run.phase("signal_at_rest", [&](Phase& p) {
+      rest = acq.dwell({{0.0, 0.0, 0.0}, 1.0, "rest"});
+      p.measure("rest_quality_min", rest.quality_min);
+      p.measure("rest_flagged_frames", static_cast<double>(rest.flagged));
+      p.data()["poses"] = {pose_json(rest)};
+      ++done;
+    });
+    run.phase("zero_speed", [&](Phase& p) {
+      p.measure("zero_speed_v1_mps", rest.observation.v1);
+      p.measure("zero_speed_v2_mps", rest.observation.v2);
+    });
+    run.phase("signal_at_speed", [&](Phase& p) {
+      s.progress(static_cast<double>(done) / total, "signal at speed");
+      moving = acq.dwell({{1.5, 0.0, 0.0}, 1.0, "at_speed"});
+      p.measure("speed_quality_min", moving.quality_min);
+      p.measure("speed_flagged_frames", static_cast<double>(moving.flagged));
+      p.data()["poses"] = {pose_json(moving)};
+      ++done;
+    });
+    std::vector<PoseCapture> all{moving};
+    run.phase("speed_linearity", [&](Phase& p) {
+      const auto c = capture_phase(s, acq, "speed_linearity", done, total, p);
+      // Each probe against a straight line through its outputs over the belt speeds.
+      double worst = 0.0;
+      for (int probe = 0; probe < 2; ++probe) {
+        Eigen::MatrixXd A(static_cast<Eigen::Index>(c.size()), 2);
+        Eigen::VectorXd y(static_cast<Eigen::Index>(c.size()));
+        double full_scale = 0;
+        for (std::size_t i = 0; i < c.size(); ++i) {
+          const auto k = static_cast<Eigen::Index>(i);
+          A(k, 0) = c[i].observation.pose.belt_speed_mps;
+          A(k, 1) = 1.0;
+          y[k] = probe == 0 ? c[i].observation.v1 : c[i].observation.v2;
+          full_scale = std::max(full_scale, std::abs(y[k]));
+        }
+        const Eigen::Vector2d line = A.colPivHouseholderQr().solve(y);
+        worst = std::max(worst, 100.0 * (A * line - y).cwiseAbs().maxCoeff() / full_scale);
+        p.data()[probe == 0 ? "line_v1" : "line_v2"] = {{"slope", line[0]}, {"offset_mps", line[1]}};
+      }
+      p.measure("linearity_error_pct", worst);
+      all.insert(all.end(), c.begin(), c.end());
+    });
+    run.phase("tilt_sweep", [&](Phase& p) {
+      const auto c = capture_phase(s, acq, "tilt_sweep", done, total, p);
+      p.measure("tilt_sweep_quality_min", p.data()["quality_min"].get<double>());
+      all.insert(all.end(), c.begin(), c.end());
+    });
+    run.phase("rotation_sweep", [&](Phase& p) {
+      const auto c = capture_phase(s, acq, "rotation_sweep", done, total, p);
+      p.measure("rotation_sweep_quality_min", p.data()["quality_min"].get<double>());
+      all.insert(all.end(), c.begin(), c.end());
+    });
+    run.phase("bench_fit", [&](Phase& p) { fit = fit_and_measure(all, p, true); });
+    if (s.plan.dynamic.cycles > 0) {
+      run.phase("dynamic_check", [&](Phase& p) {
+        s.progress(static_cast<double>(done) / total, "dynamic check");
+        const Oscillation osc = acq.oscillate_tilt(s.plan.dynamic.amplitude_rad, s.plan.dynamic.cycles, s.plan.dynamic.speed_mps);
+        ++done;
+        std::vector<nav::TimedProbeSpeeds> ldv;
+        for (const auto& f : osc.frames)
+          ldv.push_back({f.host_time_s, {acq.ldv_half_wavelength() * f.frame.doppler1_hz(), acq.ldv_half_wavelength() * f.frame.doppler2_hz()}});
+        std::vector<nav::TimedAngle> tilt;
+        for (const auto& t : osc.tilt) tilt.push_back({t.t, t.value});
+        const nav::BenchParameters& f = fit->parameters;
+        const nav::DynamicCheckResult d = nav::analyse_dynamic_check(ldv, tilt, nav::LdvModel({0.0, f.dtheta1, f.dtheta2, f.scale1}));
+        p.measure("dynamic_probe_swing_pct", d.probe1_swing_pct);
+        p.measure("dynamic_speed_ripple_pct", d.speed_ripple_pct);
+        p.measure("ldv_latency_ms", d.latency_s * 1e3);
+        nlohmann::json series = nlohmann::json::array();
+        const double t0 = d.smoothed.empty() ? 0.0 : d.smoothed.front().t;
+        for (std::size_t i = 0; i < d.smoothed.size(); i += 2)
+          series.push_back({d.smoothed[i].t - t0, d.smoothed[i].speeds.v1, d.smoothed[i].speeds.v2, d.speed[i]});
+        nlohmann::json enc = nlohmann::json::array();
+        for (std::size_t i = 0; i < tilt.size(); i += 10) enc.push_back({tilt[i].t - t0, tilt[i].angle / kDeg});
+        p.data() = {{"series_t_v1_v2_speed", series}, {"tilt_t_deg", enc}};
+      });
+    }
+    run.phase("calibration_file", [&](Phase& p) {
+      const nav::BenchFit& f = *fit;
+      nav::LdvErrors e{0.0, f.parameters.dtheta1, f.parameters.dtheta2, f.parameters.scale1};
+      nlohmann::json calib = calibration_json(e);
+      calib["dtheta1_sigma_deg"] = f.sigma("dtheta1") / kDeg;
+      calib["dtheta2_sigma_deg"] = f.sigma("dtheta2") / kDeg;
+      calib["scale_sigma"] = f.sigma("scale");
+      calib["phi_mz_note"] = "phi_mz is not observable on the bench: 0 until the vehicle's Kalman calibration (ldvrig calibrate) measures it";
+      calib["provenance"] = {{"procedure", "fat"}, {"run_id", run.id()}, {"dut_serial", s.ldv.identity().serial},
+                             {"station_id", s.bench.config().id}, {"date", utc_now()}, {"software", software_json()},
+                             {"limits_sha256", s.limits.sha256}, {"record", std::filesystem::absolute(run.record_path()).string()}};
+      write_json_file(s.out_dir / "calib.json", calib);
+      p.data()["file"] = std::filesystem::absolute(s.out_dir / "calib.json").string();
+    });
+  });
+}
+
+ProcedureResult run_checkout(ProcedureSetup& s, const std::filesystem::path& stored_file) {
+  const nav::LdvInstallation stored = read_calibration(stored_file, nav::kDesignInclinationRad);
+  TestRun run("checkout", trace_of(s), s.limits, s.store, s.out_dir);
+  BenchAcquisition acq(s.bench, s.ldv, s.plan.rate_hz, s.out_dir);
+  const int total = static_cast<int>(s.plan.poses.size());
+  int done = 0;
+  return conclude(s, run, acq, [&] {
+    run.phase("identify", [&](Phase& p) {
+      p.measure("protocol_major", s.ldv.identity().protocol_major);
+      p.data() = identity_json(s.ldv.identity());
+      p.data()["stored_calibration"] = std::filesystem::absolute(stored_file).string();
+      acq.home();
+    });
+    std::vector<PoseCapture> captures;
+    run.phase("checkout_poses", [&](Phase& p) { captures = capture_phase(s, acq, "checkout", done, total, p); });
+    nav::BenchFit refit;
+    run.phase("refit", [&](Phase& p) {
+      refit = fit_and_measure(captures, p, false);
+      p.measure("checkout_delta_dtheta1_deg", (refit.parameters.dtheta1 - stored.errors.dtheta1) / kDeg);
+      p.measure("checkout_delta_dtheta2_deg", (refit.parameters.dtheta2 - stored.errors.dtheta2) / kDeg);
+    });
+    run.phase("prediction_check", [&](Phase& p) {
+      // The stored calibration with the bench's own yaw zero (refitted: a property of the fixture).
+      const nav::BenchParameters predicted_with{stored.errors.dtheta1, stored.errors.dtheta2, stored.errors.scale, stored.errors.scale,
+                                                refit.parameters.yaw_offset};
+      double worst = 0.0;
+      for (const PoseCapture& c : captures) {
+        const nav::ProbeSpeeds v = nav::predict_bench(predicted_with, c.observation.pose);
+        worst = std::max({worst, 100.0 * std::abs(c.observation.v1 - v.v1) / std::abs(v.v1),
+                          100.0 * std::abs(c.observation.v2 - v.v2) / std::abs(v.v2)});
+        p.data()["poses"].push_back(pose_json(c, predicted_with));
+      }
+      p.measure("checkout_prediction_error_pct", worst);
+    });
+  });
+}
+
+}  // namespace ldvrig::rig
