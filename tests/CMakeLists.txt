@@ -25,9 +25,9 @@ target_link_libraries(rig_tests PRIVATE ldvrig_rig ldvrig_fixtures GTest::gmock 
 target_compile_definitions(rig_tests PRIVATE LDVRIG_MAPS_DIR="${CMAKE_SOURCE_DIR}/fixtures/maps")
 gtest_discover_tests(rig_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-add_executable(cli_tests rig/cli_test.cpp)
+add_executable(cli_tests rig/cli_test.cpp rig/procedure_test.cpp)
 target_link_libraries(cli_tests PRIVATE ldvrig_rig ldvrig_fixtures GTest::gtest_main)
-target_compile_definitions(cli_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>")
+target_compile_definitions(cli_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans")
 add_dependencies(cli_tests ldvrig)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

@@ -23,7 +23,7 @@ struct ProcedureArgs {
   std::optional<std::string> serial;
   std::filesystem::path plan, limits = kFixtures / "limits" / "fat-limits.toml", out, db = default_results_db();
   std::string operator_name = std::getenv("USER") ? std::getenv("USER") : "unknown";
-  std::optional<std::filesystem::path> calib;
+  std::optional<std::filesystem::path> calib, sim_config;
   SimulatedDut dut;
 };
 
@@ -38,6 +38,8 @@ void add_procedure_options(CLI::App* cmd, ProcedureArgs& a) {
   cmd->add_option("--db", a.db, "Results database (SQLite)")->capture_default_str();
   cmd->add_option("--operator", a.operator_name, "Who runs the test, for the record")->capture_default_str();
   add_simulated_dut_options(cmd, a.dut);
+  cmd->add_option("--sim-config", a.sim_config, "--sim: the simulated stage and belt's configuration, with injected faults "
+                                                "(as for sim-bench; fixtures/sim-bench/example.toml)")->check(CLI::ExistingFile);
 }
 
 void print_summary(const rig::ProcedureResult& r, const std::string& verdict) {
@@ -57,7 +59,9 @@ void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const st
                    const std::function<rig::ProcedureResult(rig::ProcedureSetup&)>& procedure) {
   if (!a.sim && !a.station) throw std::invalid_argument("say which bench: --station FILE or --sim");
   std::unique_ptr<SimulatedLdvBench> sim;
-  if (a.sim) sim = std::make_unique<SimulatedLdvBench>(a.dut);
+  if (a.sim)
+    sim = std::make_unique<SimulatedLdvBench>(
+        a.dut, a.sim_config ? fixtures::SimBenchConfig::load(*a.sim_config) : fixtures::SimBenchConfig::defaults());
   const rig::StationConfig station = sim ? sim->station() : rig::StationConfig::load(*a.station);
   const rig::BenchPlan plan = rig::BenchPlan::load(a.plan);
   const rig::TestLimits limits = rig::TestLimits::load(a.limits);

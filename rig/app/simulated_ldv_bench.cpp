@@ -9,7 +9,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
-SimulatedLdvBench::SimulatedLdvBench(const SimulatedDut& d) {
+SimulatedLdvBench::SimulatedLdvBench(const SimulatedDut& d, const fixtures::SimBenchConfig& bench) : bench_(bench) {
   fixtures::LdvDut dut;
   dut.serial = d.serial;
   dut.dtheta1_rad = d.dtheta1_deg * kDeg;

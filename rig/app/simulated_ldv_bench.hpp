@@ -21,7 +21,7 @@ struct SimulatedDut {
 
 class SimulatedLdvBench {
  public:
-  explicit SimulatedLdvBench(const SimulatedDut& dut);
+  SimulatedLdvBench(const SimulatedDut& dut, const fixtures::SimBenchConfig& bench);
   const rig::StationConfig& station() const { return bench_.station(); }
   SimulatedBench& bench() { return bench_; }
 

@@ -67,6 +67,7 @@ ProcedureResult conclude(ProcedureSetup& s, TestRun& run, BenchAcquisition& acq,
   if (ended_by) {
     for (const std::string& e : s.bench.safe_stop()) r.why += "; emergency stop: " + e;
   }
+  run.note_bench_at_end(s.bench);
   run.add_capture(acq.frames_file(), "every LDV frame of the run, with the pose it belongs to (-1 between poses)");
   run.add_capture(acq.encoders_file(), "every encoder sample of the run");
   r.outcome = run.finish(ended_by, r.why);
@@ -228,6 +229,10 @@ ProcedureResult run_fat(ProcedureSetup& s) {
         for (std::size_t i = 0; i < tilt.size(); i += 10) enc.push_back({tilt[i].t - t0, tilt[i].angle / kDeg});
         p.data() = {{"series_t_v1_v2_speed", series}, {"tilt_t_deg", enc}};
       });
+    }
+    if (run.any_phase_failed()) {
+      run.skip("calibration_file", "the DUT failed: no calibration file is issued");
+      return;
     }
     run.phase("calibration_file", [&](Phase& p) {
       const nav::BenchFit& f = *fit;

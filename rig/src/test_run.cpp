@@ -1,5 +1,6 @@
 #include "ldvrig/rig/test_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 
@@ -97,9 +98,33 @@ void TestRun::phase(const std::string& name, const std::function<void(Phase&)>& 
   if (error) std::rethrow_exception(error);
 }
 
+void TestRun::skip(const std::string& name, const std::string& reason) {
+  PhaseRecord rec{name, PhaseOutcome::kSkip, utc_now(), utc_now(), reason, {}};
+  outcomes_.push_back(rec.outcome);
+  record_["phases"].push_back({{"name", name}, {"outcome", "SKIP"}, {"started", rec.started}, {"ended", rec.ended},
+                               {"error", reason}, {"measurements", nlohmann::json::array()}, {"data", nlohmann::json::object()}});
+  store_.add_phase(info_.id, rec);
+  write_record();
+}
+
+bool TestRun::any_phase_failed() const {
+  return std::find(outcomes_.begin(), outcomes_.end(), PhaseOutcome::kFail) != outcomes_.end();
+}
+
 void TestRun::add_capture(const std::filesystem::path& file, const std::string& what) {
   record_["captures"].push_back({{"file", std::filesystem::relative(file, out_dir_).string()}, {"what", what},
                                  {"bytes", std::filesystem::file_size(file)}, {"sha256", sha256_of_file(file)}});
+  write_record();
+}
+
+void TestRun::note_bench_at_end(BenchSession& bench) {
+  try {
+    record_["bench_at_end"] = {{"belt_mps", bench.belt().encoder()},
+                               {"tilt_velocity_rad_s", bench.stage().status(StageAxis::kTilt).velocity_rad_s},
+                               {"rotation_velocity_rad_s", bench.stage().status(StageAxis::kRotation).velocity_rad_s}};
+  } catch (const std::exception& e) {
+    record_["bench_at_end"] = {{"unreadable", e.what()}};
+  }
   write_record();
 }
 

@@ -17,34 +17,15 @@
 #include <thread>
 
 #include "../nav/test_util.hpp"
+#include "cli_helpers.hpp"
 #include "pty_pair.hpp"
 #include "ldvrig/fixtures/sim_belt.hpp"
 #include "ldvrig/fixtures/sim_stage.hpp"
 
 using ::testing::HasSubstr;
+using namespace ldvrig::test;
 
 namespace {
-
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Result run_ldvrig(const std::string& args, const std::filesystem::path& scratch) {
-  const auto out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string cmd = std::string(LDVRIG_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
-
-nlohmann::json json_at(const std::filesystem::path& p) { return nlohmann::json::parse(slurp(p)); }
 
 // One short error-free drive shared by the tests of this suite.
 class Cli : public ::testing::Test {
@@ -277,37 +258,6 @@ TEST_F(Cli, StageMoveOnTheSimulatedBench) {
   EXPECT_NEAR(nlohmann::json::parse(r.out)["rotation"]["position_deg"].get<double>(), 12.0, 0.001);
   EXPECT_EQ(run_ldvrig("stage status", scratch_.path()).exit_code, 2);  // which bench?
 }
-
-namespace {
-// ldvrig started in the background (by its own pid), for signals.
-struct Spawned {
-  pid_t pid = -1;
-  Spawned(const std::string& args, const std::filesystem::path& scratch) {
-    const std::string cmd = "exec " + std::string(LDVRIG_BINARY) + " " + args + " >" + (scratch / "bg-out.txt").string() +
-                            " 2>" + (scratch / "bg-err.txt").string() + " </dev/null";
-    pid = fork();
-    if (pid == 0) {
-      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-  }
-  int wait_exit() {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-};
-
-// Waits, with a bound, until pred() holds.
-bool eventually(const std::function<bool()>& pred) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
-}
-}  // namespace
 
 TEST_F(Cli, SigintDuringABeltRunAbortsWithCode3AndStopsTheBelt) {
   StationOnLoopback bench;

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ldvrig/rig/bench_session.hpp"
 #include "ldvrig/rig/result_store.hpp"
 #include "ldvrig/rig/test_limits.hpp"
 
@@ -44,7 +45,12 @@ class TestRun {
 
   // Runs a phase. An exception in its body makes the phase ERROR; it is recorded and rethrown.
   void phase(const std::string& name, const std::function<void(Phase&)>& body);
+  // Records a phase as SKIP, with the reason.
+  void skip(const std::string& name, const std::string& reason);
+  bool any_phase_failed() const;
   void add_capture(const std::filesystem::path& file, const std::string& what);
+  // What the encoders read as the run ends (belt speed, axes' velocities), or why they could not be read.
+  void note_bench_at_end(BenchSession& bench);
   // Ends the run: its outcome from the phases, unless `ended_by` (ERROR, ABORTED) says otherwise.
   TestOutcome finish(std::optional<TestOutcome> ended_by = std::nullopt, const std::string& why = "");
 
