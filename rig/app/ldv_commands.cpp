@@ -12,6 +12,7 @@
 #include "ldvrig/fixtures/emulated_ldv.hpp"
 #include "ldvrig/rig/ldv_capture.hpp"
 #include "ldvrig/rig/progress_bar.hpp"
+#include "simulated_ldv_bench.hpp"
 
 namespace ldvrig::app {
 
@@ -24,7 +25,7 @@ struct LdvArgs {
   bool sim = false;
   bool json = false;
   double belt_mps = 1.0, tilt_deg = 0.0, rot_deg = 0.0;
-  double dtheta1_deg = 0.0, dtheta2_deg = 0.0, scale = 0.0;
+  SimulatedDut dut{0.0, 0.0, 0.0, 0.0, 0.0};  // a perfect DUT unless told
   std::optional<double> unplug_after_s;
 };
 
@@ -35,20 +36,15 @@ void add_ldv_options(CLI::App* cmd, LdvArgs& a) {
   cmd->add_option("--sim-belt-mps", a.belt_mps, "--sim: belt speed under the emulated LDV")->capture_default_str();
   cmd->add_option("--sim-tilt-deg", a.tilt_deg, "--sim: stage tilt")->capture_default_str();
   cmd->add_option("--sim-rot-deg", a.rot_deg, "--sim: stage rotation")->capture_default_str();
-  cmd->add_option("--sim-dut-dtheta1-deg", a.dtheta1_deg, "--sim: the DUT's true theta_1 - theta_d")->capture_default_str();
-  cmd->add_option("--sim-dut-dtheta2-deg", a.dtheta2_deg, "--sim: the DUT's true theta_2 - theta_d")->capture_default_str();
-  cmd->add_option("--sim-dut-scale", a.scale, "--sim: the DUT's true scale error")->capture_default_str();
+  add_simulated_dut_options(cmd, a.dut);
 }
 
 // The emulated LDV of --sim, over a steady bench pose.
 std::unique_ptr<fixtures::EmulatedLdv> emulated(const LdvArgs& a) {
   if (!a.sim) return nullptr;
-  fixtures::LdvDut dut;
-  dut.dtheta1_rad = a.dtheta1_deg * kDeg;
-  dut.dtheta2_rad = a.dtheta2_deg * kDeg;
-  dut.scale = a.scale;
-  const nav::BenchPose pose{a.belt_mps, a.tilt_deg * kDeg, a.rot_deg * kDeg};
-  return std::make_unique<fixtures::EmulatedLdv>(dut, [pose](double) { return pose; });
+  // The fixture's yaw offset adds to the rotation the emulated LDV sees.
+  const nav::BenchPose pose{a.belt_mps, a.tilt_deg * kDeg, (a.rot_deg + a.dut.fixture_yaw_deg) * kDeg};
+  return std::make_unique<fixtures::EmulatedLdv>(emulated_dut(a.dut), [pose](double) { return pose; });
 }
 
 nlohmann::json identity_json(const fw::Identity& id) {

@@ -9,15 +9,19 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
-SimulatedLdvBench::SimulatedLdvBench(const SimulatedDut& d, const fixtures::SimBenchConfig& bench) : bench_(bench) {
+fixtures::LdvDut emulated_dut(const SimulatedDut& d) {
   fixtures::LdvDut dut;
   dut.serial = d.serial;
   dut.dtheta1_rad = d.dtheta1_deg * kDeg;
   dut.dtheta2_rad = d.dtheta2_deg * kDeg;
   dut.scale = d.scale;
   dut.latency_s = d.latency_ms * 1e-3;
+  return dut;
+}
+
+SimulatedLdvBench::SimulatedLdvBench(const SimulatedDut& d, const fixtures::SimBenchConfig& bench) : bench_(bench) {
   const double yaw = d.fixture_yaw_deg * kDeg;
-  ldv_ = std::make_unique<fixtures::EmulatedLdv>(dut, [this, yaw](double) {
+  ldv_ = std::make_unique<fixtures::EmulatedLdv>(emulated_dut(d), [this, yaw](double) {
     return nav::BenchPose{bench_.belt().surface_speed(), bench_.stage().true_position("tilt"),
                           bench_.stage().true_position("rotation") + yaw};
   });

@@ -30,6 +30,9 @@ class SimulatedLdvBench {
   std::unique_ptr<fixtures::EmulatedLdv> ldv_;
 };
 
+// The emulator's DUT of those truths.
+fixtures::LdvDut emulated_dut(const SimulatedDut& dut);
+
 // Adds the --sim-dut-* options of the simulated DUT to a command.
 void add_simulated_dut_options(CLI::App* cmd, SimulatedDut& dut);
 

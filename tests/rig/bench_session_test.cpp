@@ -14,11 +14,7 @@ TEST(BenchSession, AnExceptionStopsTheBeltAndTheStage) {
   const StationConfig c = bench.station();
   try {
     BenchSession s(c);
-    s.stage().enable(StageAxis::kTilt);
-    s.stage().home(StageAxis::kTilt);
-    s.stage().wait_settled(StageAxis::kTilt, 0.0, 0.001 * kDeg, 50ms, 5s);
-    s.belt().run(1.0);
-    s.belt().wait_at_speed(1.0, 0.01, 50ms, 5s);
+    ldvrig::test::home_tilt_and_run_belt(s);
     s.stage().move_to(StageAxis::kTilt, 15 * kDeg, 5 * kDeg, 10 * kDeg);  // three seconds of travel
     throw std::runtime_error("a fault mid-run");
   } catch (const std::runtime_error&) {

@@ -33,11 +33,7 @@ template <class Error>
 std::string error_of_tilt_move(const StationConfig& c, const std::function<void()>& arm_fault) {
   try {
     BenchSession s(c);
-    s.stage().enable(StageAxis::kTilt);
-    s.stage().home(StageAxis::kTilt);
-    s.stage().wait_settled(StageAxis::kTilt, 0.0, 0.001 * kDeg, 50ms, 5s);
-    s.belt().run(1.0);
-    s.belt().wait_at_speed(1.0, 0.01, 50ms, 5s);
+    ldvrig::test::home_tilt_and_run_belt(s);
     arm_fault();
     s.stage().move_to(StageAxis::kTilt, 15 * kDeg, 5 * kDeg, 10 * kDeg);
     s.stage().wait_settled(StageAxis::kTilt, 15 * kDeg, 0.001 * kDeg, 50ms, 10s);
@@ -132,11 +128,7 @@ TEST(FaultInjection, RepliesPastTheTimeoutLoseTheLinkAndTheWatchdogStopsTheStage
   std::string error;
   try {
     BenchSession s(c);
-    s.stage().enable(StageAxis::kTilt);
-    s.stage().home(StageAxis::kTilt);
-    s.stage().wait_settled(StageAxis::kTilt, 0.0, 0.001 * kDeg, 50ms, 5s);
-    s.belt().run(1.0);
-    s.belt().wait_at_speed(1.0, 0.01, 50ms, 5s);
+    ldvrig::test::home_tilt_and_run_belt(s);
     s.stage().move_to(StageAxis::kTilt, 15 * kDeg, 5 * kDeg, 10 * kDeg);
     InjectedFault f = fault(FaultKind::kDelayedReplies, 0.3);
     f.delay_s = 1.5;
@@ -176,11 +168,7 @@ TEST(Watchdog, AHostThatStopsBeatingGetsBothDevicesStopped) {
   const StationConfig c = bench.station();
   {
     BenchSession s(c);
-    s.stage().enable(StageAxis::kTilt);
-    s.stage().home(StageAxis::kTilt);
-    s.stage().wait_settled(StageAxis::kTilt, 0.0, 0.001 * kDeg, 50ms, 5s);
-    s.belt().run(1.0);
-    s.belt().wait_at_speed(1.0, 0.01, 50ms, 5s);
+    ldvrig::test::home_tilt_and_run_belt(s);
     s.stage().move_to(StageAxis::kTilt, 15 * kDeg, 5 * kDeg, 10 * kDeg);
   }
   // A session that ends normally disarms the watchdogs and leaves the work running.

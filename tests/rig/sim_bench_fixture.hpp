@@ -8,6 +8,7 @@
 
 #include "ldvrig/fixtures/sim_belt.hpp"
 #include "ldvrig/fixtures/sim_stage.hpp"
+#include "ldvrig/rig/bench_session.hpp"
 #include "ldvrig/rig/mapped_device.hpp"
 #include "ldvrig/rig/station_config.hpp"
 
@@ -45,5 +46,15 @@ struct SimBench {
       EXPECT_NO_THROW(rig::wait_until_steady([&] { return stage.true_velocity(axis); }, 0.0, 1e-9, 200ms, 10s, axis, show));
   }
 };
+
+// The work that most bench tests interrupt: the tilt axis homed, the belt at 1 m/s.
+inline void home_tilt_and_run_belt(rig::BenchSession& s) {
+  using namespace std::chrono_literals;
+  s.stage().enable(rig::StageAxis::kTilt);
+  s.stage().home(rig::StageAxis::kTilt);
+  s.stage().wait_settled(rig::StageAxis::kTilt, 0.0, 0.001 * kDeg, 50ms, 5s);
+  s.belt().run(1.0);
+  s.belt().wait_at_speed(1.0, 0.01, 50ms, 5s);
+}
 
 }  // namespace ldvrig::test

@@ -123,11 +123,8 @@ TEST(LdvUsb, TheDeviceClockDriftIsEstimatedOnline) {
 }
 
 TEST(LdvUsb, CorruptedFramesAreCountedAndSkippedWithoutLosingTheirNeighbours) {
-  UsbBench bench;
-  LdvDevice ldv(bench.usb);
-  ldv.set_rate(1000);
-  LdvStream stream(ldv);
-  ldv.start_stream();
+  ldvrig::test::StreamingLdv streaming(1000);
+  auto& [bench, ldv, stream] = streaming;
   collect(stream, 100);
   bench.ldv.corrupt_next_frames(3);
   const std::vector<TimedFrame> frames = collect(stream, 500);
@@ -143,11 +140,8 @@ TEST(LdvUsb, CorruptedFramesAreCountedAndSkippedWithoutLosingTheirNeighbours) {
 }
 
 TEST(LdvUsb, DroppedFramesAreReportedAsAGap) {
-  UsbBench bench;
-  LdvDevice ldv(bench.usb);
-  ldv.set_rate(1000);
-  LdvStream stream(ldv);
-  ldv.start_stream();
+  ldvrig::test::StreamingLdv streaming(1000);
+  auto& [bench, ldv, stream] = streaming;
   collect(stream, 100);
   bench.ldv.drop_next_frames(5);
   collect(stream, 300);
@@ -158,11 +152,8 @@ TEST(LdvUsb, DroppedFramesAreReportedAsAGap) {
 }
 
 TEST(LdvUsb, AStalledEndpointIsClearedAndNothingIsLost) {
-  UsbBench bench;
-  LdvDevice ldv(bench.usb);
-  ldv.set_rate(1000);
-  LdvStream stream(ldv);
-  ldv.start_stream();
+  ldvrig::test::StreamingLdv streaming(1000);
+  auto& [bench, ldv, stream] = streaming;
   const auto before = collect(stream, 200);
   bench.ldv.stall_next_transfer();
   auto after = collect(stream, 800);
@@ -174,11 +165,8 @@ TEST(LdvUsb, AStalledEndpointIsClearedAndNothingIsLost) {
 }
 
 TEST(LdvUsb, AnUnplugEndsTheStreamWithAClearErrorAndKeepsEveryFrame) {
-  UsbBench bench;
-  LdvDevice ldv(bench.usb);
-  ldv.set_rate(1000);
-  LdvStream stream(ldv);
-  ldv.start_stream();
+  ldvrig::test::StreamingLdv streaming(1000);
+  auto& [bench, ldv, stream] = streaming;
   auto frames = collect(stream, 500);
   bench.ldv.unplug();
   const auto rest = collect(stream, 100000, std::chrono::seconds(10));

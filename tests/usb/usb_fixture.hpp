@@ -24,6 +24,17 @@ struct UsbBench {
   firmware_iface::UsbContext usb;
 };
 
+// An LDV streaming at a rate, with the first `warm_up` frames already consumed.
+struct StreamingLdv {
+  explicit StreamingLdv(std::uint32_t rate_hz, const firmware_iface::StreamConfig& config = {})
+      : ldv(bench.usb), stream((ldv.set_rate(rate_hz), ldv), config) {
+    ldv.start_stream();
+  }
+  UsbBench bench;
+  firmware_iface::LdvDevice ldv;
+  firmware_iface::LdvStream stream;
+};
+
 // Pops frames until n have come, the stream has ended and is drained, or timeout passes.
 inline std::vector<firmware_iface::TimedFrame> collect(firmware_iface::LdvStream& stream, std::size_t n,
                                                        std::chrono::duration<double> timeout = std::chrono::seconds(20)) {
