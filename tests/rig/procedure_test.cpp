@@ -25,113 +25,106 @@ nlohmann::json measurement(const nlohmann::json& record, const std::string& name
   return {};
 }
 
-// One full FAT of a good DUT, shared: its record, database and calibration serve the other tests.
 class Procedures : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir();
-    fat_ = new Result(run_ldvrig("-q fat --sim --sim-dut-dtheta1-deg 0.35 --sim-dut-dtheta2-deg -0.22 --sim-dut-scale 0.0015 --out " +
-                                     fat_dir().string() + " --db " + db().string() + " --operator tester",
-                                 dir_->path()));
-  }
-  static void TearDownTestSuite() {
-    delete fat_;
-    delete dir_;
-  }
-  static std::filesystem::path fat_dir() { return dir_->path() / "fat"; }
-  static std::filesystem::path db() { return dir_->path() / "results.db"; }
-  static nlohmann::json record() { return json_at(fat_dir() / "record.json"); }
-  static TempDir* dir_;
-  static Result* fat_;
+  std::filesystem::path db() const { return scratch_.path() / "results.db"; }
   TempDir scratch_;
 };
-TempDir* Procedures::dir_ = nullptr;
-Result* Procedures::fat_ = nullptr;
 
 }  // namespace
 
-TEST_F(Procedures, AGoodDutPassesAndItsFittedParametersLieWithinThreeSigmaOfTheTruth) {
-  ASSERT_EQ(fat_->exit_code, 0) << fat_->out << fat_->err;
-  EXPECT_THAT(fat_->out, HasSubstr("FAT: PASS"));
-  EXPECT_THAT(fat_->out, HasSubstr("record:   " + (fat_dir() / "record.json").string()));
-  const nlohmann::json r = record();
-  EXPECT_EQ(r["outcome"], "PASS");
-  EXPECT_EQ(r["dut"]["serial"], "LDV-SIM-0001");
-  EXPECT_EQ(r["operator"], "tester");
-  EXPECT_EQ(r["limits"]["sha256"].get<std::string>().size(), 64u);
-  const auto within_3_sigma = [&](const std::string& name, const std::string& sigma, double truth) {
-    const double value = measurement(r, name)["value"], s = measurement(r, sigma)["value"];
-    EXPECT_LT(std::abs(value - truth), 3 * s) << name << " " << value << " +- " << s;
-  };
-  within_3_sigma("dtheta1_deg", "dtheta1_sigma_deg", 0.35);
-  within_3_sigma("dtheta2_deg", "dtheta2_sigma_deg", -0.22);
-  for (const auto& m : r["measurements"]) {
-    EXPECT_TRUE(m.contains("name") && m.contains("value") && m.contains("unit") && m.contains("low") && m.contains("high"));
-    EXPECT_NE(m["outcome"], "FAIL") << m.dump();
+// One full FAT of a good DUT (a minute), then what rests on it: the record, the calibration file,
+// the results database, the report in Chromium, and checkouts of the same DUT and of a knocked one.
+TEST_F(Procedures, AGoodDutPassesAndItsRecordDatabaseReportAndCheckoutsHold) {
+  const auto fat_dir = scratch_.path() / "fat";
+  const Result fat = run_ldvrig("-q fat --sim --sim-dut-dtheta1-deg 0.35 --sim-dut-dtheta2-deg -0.22 --sim-dut-scale 0.0015 --out " +
+                                    fat_dir.string() + " --db " + db().string() + " --operator tester",
+                                scratch_.path());
+  const auto record = [&] { return json_at(fat_dir / "record.json"); };
+  {
+    SCOPED_TRACE("the FAT");
+    ASSERT_EQ(fat.exit_code, 0) << fat.out << fat.err;
+    EXPECT_THAT(fat.out, HasSubstr("FAT: PASS"));
+    EXPECT_THAT(fat.out, HasSubstr("record:   " + (fat_dir / "record.json").string()));
+    const nlohmann::json r = record();
+    EXPECT_EQ(r["outcome"], "PASS");
+    EXPECT_EQ(r["dut"]["serial"], "LDV-SIM-0001");
+    EXPECT_EQ(r["operator"], "tester");
+    EXPECT_EQ(r["limits"]["sha256"].get<std::string>().size(), 64u);
+    const auto within_3_sigma = [&](const std::string& name, const std::string& sigma, double truth) {
+      const double value = measurement(r, name)["value"], s = measurement(r, sigma)["value"];
+      EXPECT_LT(std::abs(value - truth), 3 * s) << name << " " << value << " +- " << s;
+    };
+    within_3_sigma("dtheta1_deg", "dtheta1_sigma_deg", 0.35);
+    within_3_sigma("dtheta2_deg", "dtheta2_sigma_deg", -0.22);
+    for (const auto& m : r["measurements"]) {
+      EXPECT_TRUE(m.contains("name") && m.contains("value") && m.contains("unit") && m.contains("low") && m.contains("high"));
+      EXPECT_NE(m["outcome"], "FAIL") << m.dump();
   }
   EXPECT_NEAR(measurement(r, "ldv_latency_ms")["value"].get<double>(), 2.0, 1.5);  // the injected latency
   // The calibration file has the keys the navigation commands read, and where it came from.
-  const nlohmann::json calib = json_at(fat_dir() / "calib.json");
+  const nlohmann::json calib = json_at(fat_dir / "calib.json");
   EXPECT_NEAR(calib["dtheta1_deg"].get<double>(), measurement(r, "dtheta1_deg")["value"].get<double>(), 1e-12);
   EXPECT_TRUE(calib.contains("phi_mz_deg") && calib.contains("scale") && calib.contains("dtheta1_sigma_deg"));
   EXPECT_EQ(calib["provenance"]["run_id"], r["id"]);
   // The raw captures, with their hashes.
   ASSERT_EQ(r["captures"].size(), 2u);
-  EXPECT_TRUE(std::filesystem::exists(fat_dir() / r["captures"][0]["file"].get<std::string>()));
+  EXPECT_TRUE(std::filesystem::exists(fat_dir / r["captures"][0]["file"].get<std::string>()));
   EXPECT_LT(std::abs(r["bench_at_end"]["belt_mps"].get<double>()), 0.005);
-}
-
-TEST_F(Procedures, TheResultsDatabaseListsShowsAndExportsTheRun) {
-  Result l = run_ldvrig("results list --json --serial LDV-SIM-0001 --db " + db().string(), scratch_.path());
-  ASSERT_EQ(l.exit_code, 0) << l.err;
-  const nlohmann::json runs = nlohmann::json::parse(l.out);
-  ASSERT_GE(runs.size(), 1u);
-  const std::string id = runs[0]["id"];
-  EXPECT_EQ(runs[0]["outcome"], "PASS");
-  Result none = run_ldvrig("results list --json --outcome FAIL --kind fat --station sim --since 2026-01-01 --db " + db().string(), scratch_.path());
-  EXPECT_EQ(nlohmann::json::parse(none.out).size(), 0u);
-  Result show = run_ldvrig("results show " + id + " --json --db " + db().string(), scratch_.path());
-  ASSERT_EQ(show.exit_code, 0) << show.err;
-  EXPECT_EQ(nlohmann::json::parse(show.out)["phases"][0]["name"], "identify");
-  const auto csv = scratch_.path() / "export.csv";
-  Result exp = run_ldvrig("results export --format csv --out " + csv.string() + " --db " + db().string(), scratch_.path());
-  ASSERT_EQ(exp.exit_code, 0) << exp.err;
-  EXPECT_THAT(slurp(csv), HasSubstr(",bench_fit,dtheta1_deg,"));
-  EXPECT_EQ(run_ldvrig("results list --db " + (scratch_.path() / "nothing.db").string(), scratch_.path()).exit_code, 2);
-}
-
-TEST_F(Procedures, TheReportRendersInHeadlessChromiumWithoutConsoleErrors) {
-  const auto report = fat_dir() / "report.html";
-  // Chromium's own log goes to console.txt (its page console among it); the DOM to standard output.
-  const std::string out = output_of("{ chromium --headless --no-sandbox --disable-gpu --enable-logging=stderr --v=0 "
-                                    "--virtual-time-budget=3000 --dump-dom file://" + report.string() + " 2>" +
-                                    (scratch_.path() / "console.txt").string() + "; }");
-  EXPECT_THAT(out, HasSubstr("<div id=\"verdict\" class=\"PASS\">PASS</div>"));
-  EXPECT_THAT(out, HasSubstr("<svg"));
-  EXPECT_THAT(out, HasSubstr("dtheta1_deg"));
-  const std::string console = slurp(scratch_.path() / "console.txt");
-  EXPECT_THAT(console, ::testing::Not(HasSubstr("CONSOLE"))) << console;
-  EXPECT_THAT(console, ::testing::Not(HasSubstr("Uncaught"))) << console;
-}
-
-TEST_F(Procedures, ACheckoutOfTheSameDutSaysGoAndOfAKnockedProbeNoGo) {
-  ASSERT_EQ(fat_->exit_code, 0);
-  const std::string calib = " --calib " + (fat_dir() / "calib.json").string() + " --db " + db().string();
-  Result go = run_ldvrig("-q checkout --sim --sim-dut-dtheta1-deg 0.35 --sim-dut-dtheta2-deg -0.22 --sim-dut-scale 0.0015 --out " +
-                             (scratch_.path() / "go").string() + calib,
-                         scratch_.path());
-  EXPECT_EQ(go.exit_code, 0) << go.out << go.err;
-  EXPECT_THAT(go.out, HasSubstr("GO: the stored calibration holds"));
-  // The probe was knocked: dtheta1 moved by 0.2 deg since the FAT.
-  Result knocked = run_ldvrig("-q checkout --sim --sim-dut-dtheta1-deg 0.55 --sim-dut-dtheta2-deg -0.22 --sim-dut-scale 0.0015 --out " +
-                                  (scratch_.path() / "knocked").string() + calib,
-                              scratch_.path());
-  EXPECT_EQ(knocked.exit_code, 1) << knocked.out << knocked.err;
-  EXPECT_THAT(knocked.out, HasSubstr("NO-GO"));
-  const nlohmann::json r = json_at(scratch_.path() / "knocked" / "record.json");
-  EXPECT_EQ(r["outcome"], "FAIL");
-  EXPECT_EQ(measurement(r, "checkout_delta_dtheta1_deg")["outcome"], "FAIL");
-  EXPECT_NEAR(measurement(r, "checkout_delta_dtheta1_deg")["value"].get<double>(), 0.2, 0.01);
+  }
+  {
+    SCOPED_TRACE("the results database");
+    Result l = run_ldvrig("results list --json --serial LDV-SIM-0001 --db " + db().string(), scratch_.path());
+    ASSERT_EQ(l.exit_code, 0) << l.err;
+    const nlohmann::json runs = nlohmann::json::parse(l.out);
+    ASSERT_GE(runs.size(), 1u);
+    const std::string id = runs[0]["id"];
+    EXPECT_EQ(runs[0]["outcome"], "PASS");
+    Result none = run_ldvrig("results list --json --outcome FAIL --kind fat --station sim --since 2026-01-01 --db " + db().string(), scratch_.path());
+    EXPECT_EQ(nlohmann::json::parse(none.out).size(), 0u);
+    Result show = run_ldvrig("results show " + id + " --json --db " + db().string(), scratch_.path());
+    ASSERT_EQ(show.exit_code, 0) << show.err;
+    EXPECT_EQ(nlohmann::json::parse(show.out)["phases"][0]["name"], "identify");
+    const auto csv = scratch_.path() / "export.csv";
+    Result exp = run_ldvrig("results export --format csv --out " + csv.string() + " --db " + db().string(), scratch_.path());
+    ASSERT_EQ(exp.exit_code, 0) << exp.err;
+    EXPECT_THAT(slurp(csv), HasSubstr(",bench_fit,dtheta1_deg,"));
+    EXPECT_EQ(run_ldvrig("results list --db " + (scratch_.path() / "nothing.db").string(), scratch_.path()).exit_code, 2);
+  }
+  {
+    SCOPED_TRACE("the report in headless Chromium");
+    const auto report = fat_dir / "report.html";
+    // Chromium's own log goes to console.txt (its page console among it); the DOM to standard output.
+    const std::string out = output_of("{ chromium --headless --no-sandbox --disable-gpu --enable-logging=stderr --v=0 "
+                                      "--virtual-time-budget=3000 --dump-dom file://" + report.string() + " 2>" +
+                                      (scratch_.path() / "console.txt").string() + "; }");
+    EXPECT_THAT(out, HasSubstr("<div id=\"verdict\" class=\"PASS\">PASS</div>"));
+    EXPECT_THAT(out, HasSubstr("<svg"));
+    EXPECT_THAT(out, HasSubstr("dtheta1_deg"));
+    const std::string console = slurp(scratch_.path() / "console.txt");
+    EXPECT_THAT(console, ::testing::Not(HasSubstr("CONSOLE"))) << console;
+    EXPECT_THAT(console, ::testing::Not(HasSubstr("Uncaught"))) << console;
+  }
+  {
+    SCOPED_TRACE("checkouts");
+    ASSERT_EQ(fat.exit_code, 0);
+    const std::string calib = " --calib " + (fat_dir / "calib.json").string() + " --db " + db().string();
+    Result go = run_ldvrig("-q checkout --sim --sim-dut-dtheta1-deg 0.35 --sim-dut-dtheta2-deg -0.22 --sim-dut-scale 0.0015 --out " +
+                               (scratch_.path() / "go").string() + calib,
+                           scratch_.path());
+    EXPECT_EQ(go.exit_code, 0) << go.out << go.err;
+    EXPECT_THAT(go.out, HasSubstr("GO: the stored calibration holds"));
+    // The probe was knocked: dtheta1 moved by 0.2 deg since the FAT.
+    Result knocked = run_ldvrig("-q checkout --sim --sim-dut-dtheta1-deg 0.55 --sim-dut-dtheta2-deg -0.22 --sim-dut-scale 0.0015 --out " +
+                                    (scratch_.path() / "knocked").string() + calib,
+                                scratch_.path());
+    EXPECT_EQ(knocked.exit_code, 1) << knocked.out << knocked.err;
+    EXPECT_THAT(knocked.out, HasSubstr("NO-GO"));
+    const nlohmann::json r = json_at(scratch_.path() / "knocked" / "record.json");
+    EXPECT_EQ(r["outcome"], "FAIL");
+    EXPECT_EQ(measurement(r, "checkout_delta_dtheta1_deg")["outcome"], "FAIL");
+    EXPECT_NEAR(measurement(r, "checkout_delta_dtheta1_deg")["value"].get<double>(), 0.2, 0.01);
+  }
 }
 
 TEST_F(Procedures, ADutBeyondItsDthetaLimitFailsAndTheMeasurementIsNamed) {
