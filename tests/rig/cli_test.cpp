@@ -397,3 +397,16 @@ TEST_F(Cli, NoLdvOnTheBusIsAClearError) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("no LDV (USB 1209:0001) with serial LDV-0042"));
 }
+
+TEST_F(Cli, ThePlannerWritesAPlanThatReachesItsTargetAndEvaluatesPlans) {
+  const auto plan = scratch_.path() / "plan.toml";
+  Result r = run_ldvrig("plan --target-sigma-deg 0.0003 --out " + plan.string(), scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("s of bench time; Cramer-Rao sigma"));
+  r = run_ldvrig("plan --evaluate " + plan.string(), scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto at = r.out.find("Cramer-Rao sigma ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_LE(std::stod(r.out.substr(at + 17)), 0.0003);
+  EXPECT_EQ(run_ldvrig("plan --target-sigma-deg 0.0003", scratch_.path()).exit_code, 2);  // where to?
+}
