@@ -24,6 +24,7 @@ struct ProcedureArgs {
   std::filesystem::path plan, limits = kFixtures / "limits" / "fat-limits.toml", out, db = default_results_db();
   std::string operator_name = std::getenv("USER") ? std::getenv("USER") : "unknown";
   std::optional<std::filesystem::path> calib, sim_config;
+  std::optional<double> time_limit_s;
   SimulatedDut dut;
 };
 
@@ -37,6 +38,7 @@ void add_procedure_options(CLI::App* cmd, ProcedureArgs& a) {
   cmd->add_option("--out", a.out, "Folder for the record, the raw captures and the report")->required();
   cmd->add_option("--db", a.db, "Results database (SQLite)")->capture_default_str();
   cmd->add_option("--operator", a.operator_name, "Who runs the test, for the record")->capture_default_str();
+  cmd->add_option("--time-limit-s", a.time_limit_s, "End the run as TIMEOUT past this long")->check(CLI::PositiveNumber);
   add_simulated_dut_options(cmd, a.dut);
   cmd->add_option("--sim-config", a.sim_config, "--sim: the simulated stage and belt's configuration, with injected faults "
                                                 "(as for sim-bench; fixtures/sim-bench/example.toml)")->check(CLI::ExistingFile);
@@ -71,7 +73,7 @@ void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const st
   fw::LdvDevice ldv(usb, a.serial);
   rig::BenchSession session(station);
   rig::ProgressBar bar(verdict_label + " " + ldv.identity().serial, !global.quiet);
-  rig::ProcedureSetup setup{session, ldv, plan, limits, *store, a.out, a.operator_name, global.command_line,
+  rig::ProcedureSetup setup{session, ldv, plan, limits, *store, a.out, a.operator_name, global.command_line, a.time_limit_s,
                             [&](double f, const std::string& doing) { bar.update(f, doing); }};
   const rig::ProcedureResult r = procedure(setup);
   bar.finish();
@@ -98,7 +100,7 @@ void add_fat_command(CLI::App& app, const GlobalOptions& global) {
              "speed linearity in both directions, tilt and rotation sweeps, the bench fit of dtheta1, dtheta2, scale\n"
              "and the fixture's yaw, the dynamic check with the LDV's latency, limits; writes record.json, report.html,\n"
              "calib.json and the raw captures into --out, and a row into the results database.\n"
-             "Exit code 0 PASS, 1 FAIL, 2 ERROR, 3 ABORTED.");
+             "Exit code 0 PASS, 1 FAIL, 2 ERROR or TIMEOUT, 3 ABORTED.");
   add_procedure_options(cmd, *a);
   cmd->callback([a, &global] {
     run_procedure(*a, global, "FAT", [](rig::ProcedureSetup& s) {

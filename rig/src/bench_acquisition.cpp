@@ -60,8 +60,15 @@ BenchAcquisition::~BenchAcquisition() {
   }
 }
 
+void BenchAcquisition::set_time_limit(double seconds) {
+  limit_s_ = seconds;
+  deadline_s_ = monotonic_s() + seconds;
+}
+
 void BenchAcquisition::check_stream() const {
   if (stream_->ended()) throw std::runtime_error(stream_->error().value_or("the LDV stream ended"));
+  if (deadline_s_ > 0.0 && monotonic_s() > deadline_s_)
+    throw ProcedureTimeout(fmt::format("the procedure ran past its time limit of {:.0f} s", limit_s_));
 }
 
 void BenchAcquisition::drain(int index, std::vector<fw::TimedFrame>* into) {
@@ -85,6 +92,7 @@ void BenchAcquisition::home() {
   for (StageAxis a : {StageAxis::kTilt, StageAxis::kRotation}) {
     s.wait_settled(a, 0.0, 0.001 * kDeg, 100ms, 30s);
     drain(-1, nullptr);
+    check_stream();
   }
   bench_.belt().wait_at_speed(0.0, 0.002, 100ms, 30s);
 }

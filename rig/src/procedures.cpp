@@ -54,9 +54,13 @@ nlohmann::json pose_json(const PoseCapture& c, const std::optional<nav::BenchPar
 ProcedureResult conclude(ProcedureSetup& s, TestRun& run, BenchAcquisition& acq, const std::function<void()>& phases) {
   ProcedureResult r;
   std::optional<TestOutcome> ended_by;
+  if (s.time_limit_s) acq.set_time_limit(*s.time_limit_s);
   try {
     phases();
     acq.home();
+  } catch (const ProcedureTimeout& e) {
+    ended_by = TestOutcome::kTimeout;
+    r.why = e.what();
   } catch (const Aborted& e) {
     ended_by = TestOutcome::kAborted;
     r.why = e.what();

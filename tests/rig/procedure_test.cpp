@@ -185,3 +185,14 @@ TEST_F(Procedures, SigintEndsTheRunAsAbortedWithTheBeltStoppedAndTheFinishedPhas
   Result list = run_ldvrig("results list --json --outcome ABORTED --db " + db().string(), scratch_.path());
   EXPECT_EQ(nlohmann::json::parse(list.out).size(), 1u);
 }
+
+TEST_F(Procedures, ARunPastItsTimeLimitEndsAsTimeoutWithTheBenchAtRest) {
+  const auto out = scratch_.path() / "late";
+  const Result r = run_ldvrig("-q fat --sim --plan " + kQuickPlan + " --time-limit-s 4 --out " + out.string() + " --db " + db().string(),
+                              scratch_.path());
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("FAT: TIMEOUT (the procedure ran past its time limit of 4 s"));
+  const nlohmann::json rec = json_at(out / "record.json");
+  EXPECT_EQ(rec["outcome"], "TIMEOUT");
+  EXPECT_LT(std::abs(rec["bench_at_end"]["belt_mps"].get<double>()), 0.005);
+}

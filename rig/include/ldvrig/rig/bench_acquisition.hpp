@@ -35,10 +35,19 @@ struct Oscillation {
   std::vector<firmware_iface::TimedFrame> frames;
 };
 
+// The procedure ran past its time limit.
+class ProcedureTimeout : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class BenchAcquisition {
  public:
   BenchAcquisition(BenchSession& bench, firmware_iface::LdvDevice& ldv, std::uint32_t rate_hz, const std::filesystem::path& capture_dir);
   ~BenchAcquisition();  // stops the LDV stream
+
+  // From now on every step checks the time limit and throws ProcedureTimeout past it.
+  void set_time_limit(double seconds);
 
   // Homes both axes (resetting faults) and stops the belt.
   void home();
@@ -54,7 +63,7 @@ class BenchAcquisition {
  private:
   // Pops every waiting frame, writing each to the raw file under pose `index`; keeps them in `into` if given.
   void drain(int index, std::vector<firmware_iface::TimedFrame>* into);
-  void check_stream() const;
+  void check_stream() const;  // also the time limit
 
   BenchSession& bench_;
   firmware_iface::LdvDevice& ldv_;
@@ -63,6 +72,7 @@ class BenchAcquisition {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> frames_out_, encoders_out_;
   double half_lambda_;
   int next_index_ = 0;
+  double deadline_s_ = 0.0, limit_s_ = 0.0;  // monotonic; 0: none
 };
 
 }  // namespace ldvrig::rig

@@ -24,6 +24,7 @@ struct ProcedureSetup {
   std::filesystem::path out_dir;
   std::string operator_name = "unknown";
   std::string command_line;
+  std::optional<double> time_limit_s;  // past it the run ends as TIMEOUT
   std::function<void(double fraction, const std::string& doing)> progress = [](double, const std::string&) {};
 };
 
