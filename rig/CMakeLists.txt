@@ -20,6 +20,7 @@ add_library(ldvrig_rig
   src/interrupt.cpp
   src/json_file.cpp
   src/ldv_capture.cpp
+  src/ldv_identity_json.cpp
   src/outcome.cpp
   src/procedures.cpp
   src/sqlite_result_store.cpp

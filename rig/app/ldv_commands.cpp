@@ -11,6 +11,7 @@
 #include "ldvrig/firmware_iface/ldv_device.hpp"
 #include "ldvrig/fixtures/emulated_ldv.hpp"
 #include "ldvrig/rig/ldv_capture.hpp"
+#include "ldvrig/rig/ldv_identity_json.hpp"
 #include "ldvrig/rig/progress_bar.hpp"
 #include "simulated_ldv_bench.hpp"
 
@@ -47,19 +48,6 @@ std::unique_ptr<fixtures::EmulatedLdv> emulated(const LdvArgs& a) {
   return std::make_unique<fixtures::EmulatedLdv>(emulated_dut(a.dut), [pose](double) { return pose; });
 }
 
-nlohmann::json identity_json(const fw::Identity& id) {
-  return {{"serial", id.serial},
-          {"firmware_version", id.firmware_version},
-          {"hardware_revision", id.hardware_revision},
-          {"protocol", fmt::format("{}.{}", id.protocol_major, id.protocol_minor)},
-          {"wavelength_nm", id.wavelength_nm},
-          {"design_inclination_deg", id.design_inclination_deg},
-          {"factory_dtheta1_deg", id.factory_dtheta1_deg},
-          {"factory_dtheta2_deg", id.factory_dtheta2_deg},
-          {"factory_scale", id.factory_scale},
-          {"max_rate_hz", id.max_rate_hz},
-          {"frequency_resolution_hz", id.frequency_lsb_mhz * 1e-3}};
-}
 
 }  // namespace
 
@@ -95,7 +83,7 @@ void add_ldv_command(CLI::App& app, const GlobalOptions& global) {
     fw::LdvDevice dev(usb, ia->serial);
     const fw::Identity& id = dev.identity();
     const fw::DeviceStatus s = dev.status();
-    nlohmann::json j = identity_json(id);
+    nlohmann::json j = rig::identity_json(id);
     j["status"] = {{"streaming", s.streaming}, {"rate_hz", s.rate_hz}, {"frames_sent", s.frames_sent},
                    {"frames_dropped", s.frames_dropped}, {"temperature_c", s.temperature_c}, {"uptime_ms", s.uptime_ms}};
     if (ia->json) {

@@ -17,7 +17,6 @@ using namespace std::chrono_literals;
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr std::uint16_t kInvalid = fw::kSignalLost1 | fw::kSignalLost2 | fw::kSaturated1 | fw::kSaturated2;
 
 double monotonic_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
@@ -144,7 +143,7 @@ PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
     if (t.host_time_s < t0 || t.host_time_s > t1) continue;
     ++c.frames;
     c.quality_min = std::min({c.quality_min, static_cast<int>(t.frame.quality1), static_cast<int>(t.frame.quality2)});
-    if ((t.frame.flags & kInvalid) != 0) {
+    if (!t.frame.usable()) {
       ++c.flagged;
       continue;
     }

@@ -12,20 +12,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string text(const json& j) { return j.is_string() ? j.get<std::string>() : j.is_null() ? "" : j.dump(); }
 std::string number(const json& j) { return j.is_number() ? fmt::format("{:.6g}", j.get<double>()) : ""; }
 
@@ -103,17 +89,17 @@ void write_html_report(const json& r, const std::filesystem::path& file) {
   for (const json& m : r["measurements"]) {
     const std::string o = m["outcome"];
     rows += fmt::format("<tr class=\"{}\"><td>{}</td><td>{}</td><td class=\"n\">{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td></tr>\n",
-                        o == "PASS" ? "pass" : o == "MARGINAL" ? "marginal" : "fail", escape(m["name"]), escape(m["phase"]),
-                        number(m["value"]), escape(m["unit"]), number(m["low"]), number(m["high"]), o);
+                        o == "PASS" ? "pass" : o == "MARGINAL" ? "marginal" : "fail", markup_escape(m["name"]), markup_escape(m["phase"]),
+                        number(m["value"]), markup_escape(m["unit"]), number(m["low"]), number(m["high"]), o);
   }
   std::string phases;
   for (const json& p : r["phases"])
-    phases += fmt::format("<li><b>{}</b> {}{}</li>", escape(p["name"]), text(p["outcome"]),
-                          p["error"].is_null() ? "" : ": " + escape(text(p["error"])));
+    phases += fmt::format("<li><b>{}</b> {}{}</li>", markup_escape(p["name"]), text(p["outcome"]),
+                          p["error"].is_null() ? "" : ": " + markup_escape(text(p["error"])));
   std::string captures;
   for (const json& c : r["captures"])
-    captures += fmt::format("<li><code>{}</code> ({} bytes, sha256 <code>{}</code>): {}</li>", escape(text(c["file"])), text(c["bytes"]),
-                            text(c["sha256"]), escape(text(c["what"])));
+    captures += fmt::format("<li><code>{}</code> ({} bytes, sha256 <code>{}</code>): {}</li>", markup_escape(text(c["file"])), text(c["bytes"]),
+                            text(c["sha256"]), markup_escape(text(c["what"])));
   const std::string html = fmt::format(R"(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{kind} {serial}: {outcome}</title>
 <style>
@@ -145,12 +131,12 @@ document.getElementById('only-failed').addEventListener('change', function (e) {
 </script>
 </body></html>
 )",
-      fmt::arg("kind", escape(text(r["kind"]))), fmt::arg("serial", escape(text(r["dut"]["serial"]))), fmt::arg("outcome", escape(outcome)),
-      fmt::arg("why", escape(text(r.value("ended_because", json())))), fmt::arg("station", escape(text(r["station"]["id"]))),
-      fmt::arg("operator", escape(text(r["operator"]))), fmt::arg("started", text(r["started"])), fmt::arg("ended", text(r["ended"])),
+      fmt::arg("kind", markup_escape(text(r["kind"]))), fmt::arg("serial", markup_escape(text(r["dut"]["serial"]))), fmt::arg("outcome", markup_escape(outcome)),
+      fmt::arg("why", markup_escape(text(r.value("ended_because", json())))), fmt::arg("station", markup_escape(text(r["station"]["id"]))),
+      fmt::arg("operator", markup_escape(text(r["operator"]))), fmt::arg("started", text(r["started"])), fmt::arg("ended", text(r["ended"])),
       fmt::arg("version", text(r["software"]["version"])), fmt::arg("commit", text(r["software"]["commit"])),
-      fmt::arg("dirty", r["software"]["dirty"].get<bool>() ? ", dirty" : ""), fmt::arg("limits", escape(text(r["limits"]["name"]))),
-      fmt::arg("limits_version", escape(text(r["limits"]["version"]))), fmt::arg("limits_sha", text(r["limits"]["sha256"])),
+      fmt::arg("dirty", r["software"]["dirty"].get<bool>() ? ", dirty" : ""), fmt::arg("limits", markup_escape(text(r["limits"]["name"]))),
+      fmt::arg("limits_version", markup_escape(text(r["limits"]["version"]))), fmt::arg("limits_sha", text(r["limits"]["sha256"])),
       fmt::arg("phases", phases), fmt::arg("rows", rows), fmt::arg("plots", plots(r)), fmt::arg("captures", captures));
   std::ofstream out(file);
   out << html;

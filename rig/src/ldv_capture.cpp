@@ -16,8 +16,6 @@ namespace fw = firmware_iface;
 
 namespace {
 
-constexpr std::uint16_t kInvalid = fw::kSignalLost1 | fw::kSignalLost2 | fw::kSaturated1 | fw::kSaturated2;
-
 std::string figures(const CaptureResult& r) {
   const fw::DecoderCounters& d = r.stream.decoder;
   return fmt::format("{} gaps ({} frames missing), {} CRC errors, {} overflow, {} stalls", d.gaps, d.missing, d.crc_errors,
@@ -61,7 +59,7 @@ CaptureResult capture_ldv(fw::LdvDevice& ldv, const CaptureRequest& request, con
       const fw::Frame& f = t.frame;
       line.clear();
       fmt::format_to(std::back_inserter(line), "{:.6f},{:.7f},{:.7f},{},{},{},{},{}\n", t.host_time_s, half_lambda * f.doppler1_hz(),
-                     half_lambda * f.doppler2_hz(), (f.flags & kInvalid) == 0 ? 1 : 0, f.quality1, f.quality2, f.flags, f.sequence);
+                     half_lambda * f.doppler2_hz(), f.usable() ? 1 : 0, f.quality1, f.quality2, f.flags, f.sequence);
       std::fwrite(line.data(), 1, line.size(), out.get());
       ++result.frames;
       const auto now = std::chrono::steady_clock::now();

@@ -11,18 +11,13 @@
 #include "ldvrig/rig/html_report.hpp"
 #include "ldvrig/rig/interrupt.hpp"
 #include "ldvrig/rig/json_file.hpp"
+#include "ldvrig/rig/ldv_identity_json.hpp"
 
 namespace ldvrig::rig {
 
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-nlohmann::json identity_json(const firmware_iface::Identity& id) {
-  return {{"serial", id.serial}, {"firmware_version", id.firmware_version}, {"hardware_revision", id.hardware_revision},
-          {"protocol", fmt::format("{}.{}", id.protocol_major, id.protocol_minor)}, {"wavelength_nm", id.wavelength_nm},
-          {"design_inclination_deg", id.design_inclination_deg}};
-}
 
 nlohmann::json station_json(const StationConfig& c) {
   const auto device = [](const DeviceConfig& d) {

@@ -12,17 +12,6 @@ namespace {
 
 constexpr double kW = 640, kH = 300, kLeft = 70, kRight = 20, kTop = 30, kBottom = 45;
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
-  }
-  return out;
-}
-
 // Round tick step for a span: 1, 2 or 5 times a power of ten, about five ticks.
 double tick_step(double span) {
   const double raw = span / 5.0, p = std::pow(10.0, std::floor(std::log10(raw)));
@@ -32,6 +21,20 @@ double tick_step(double span) {
 }
 
 }  // namespace
+
+std::string markup_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
 
 std::string svg_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
                       const std::vector<ChartSeries>& series) {
@@ -43,7 +46,7 @@ std::string svg_chart(const std::string& title, const std::string& x_label, cons
       y0 = std::min(y0, y);
       y1 = std::max(y1, y);
     }
-  if (x0 > x1) return "<p>(no data for " + escape(title) + ")</p>";
+  if (x0 > x1) return "<p>(no data for " + markup_escape(title) + ")</p>";
   if (x1 - x0 < 1e-12) x1 = x0 + 1.0, x0 -= 1.0;
   if (y1 - y0 < 1e-12) y1 = y0 + 1e-6, y0 -= 1e-6;
   const double pad = 0.05 * (y1 - y0);
@@ -52,7 +55,7 @@ std::string svg_chart(const std::string& title, const std::string& x_label, cons
   const auto px = [&](double x) { return kLeft + (x - x0) / (x1 - x0) * (kW - kLeft - kRight); };
   const auto py = [&](double y) { return kH - kBottom - (y - y0) / (y1 - y0) * (kH - kTop - kBottom); };
   std::string svg = fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {} {}\" class=\"chart\" role=\"img\">", kW, kH);
-  svg += fmt::format("<text x=\"{}\" y=\"18\" class=\"title\">{}</text>", kLeft, escape(title));
+  svg += fmt::format("<text x=\"{}\" y=\"18\" class=\"title\">{}</text>", kLeft, markup_escape(title));
   for (const auto& [step, lo, hi, vertical] : {std::tuple{tick_step(x1 - x0), x0, x1, true}, std::tuple{tick_step(y1 - y0), y0, y1, false}}) {
     for (double v = std::ceil(lo / step) * step; v <= hi + 1e-12; v += step) {
       const std::string label = fmt::format("{:.6g}", std::abs(v) < step * 1e-6 ? 0.0 : v);
@@ -65,9 +68,9 @@ std::string svg_chart(const std::string& title, const std::string& x_label, cons
       }
     }
   }
-  svg += fmt::format("<text x=\"{}\" y=\"{}\" class=\"label\" text-anchor=\"middle\">{}</text>", (kLeft + kW - kRight) / 2, kH - 8, escape(x_label));
+  svg += fmt::format("<text x=\"{}\" y=\"{}\" class=\"label\" text-anchor=\"middle\">{}</text>", (kLeft + kW - kRight) / 2, kH - 8, markup_escape(x_label));
   svg += fmt::format("<text x=\"14\" y=\"{}\" class=\"label\" text-anchor=\"middle\" transform=\"rotate(-90 14 {})\">{}</text>",
-                     (kTop + kH - kBottom) / 2, (kTop + kH - kBottom) / 2, escape(y_label));
+                     (kTop + kH - kBottom) / 2, (kTop + kH - kBottom) / 2, markup_escape(y_label));
   double legend_x = kLeft + 10;
   for (const ChartSeries& s : series) {
     if (s.line) {
@@ -78,7 +81,7 @@ std::string svg_chart(const std::string& title, const std::string& x_label, cons
       for (const auto& [x, y] : s.points) svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"/>", px(x), py(y), s.color);
     }
     svg += fmt::format("<rect x=\"{:.0f}\" y=\"{}\" width=\"10\" height=\"10\" fill=\"{}\"/><text x=\"{:.0f}\" y=\"{}\" class=\"tick\">{}</text>",
-                       legend_x, kTop + 2, s.color, legend_x + 14, kTop + 11, escape(s.name));
+                       legend_x, kTop + 2, s.color, legend_x + 14, kTop + 11, markup_escape(s.name));
     legend_x += 24 + 7.0 * static_cast<double>(s.name.size());
   }
   return svg + "</svg>";

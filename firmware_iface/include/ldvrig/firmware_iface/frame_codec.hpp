@@ -35,6 +35,8 @@ struct Frame {
   std::uint16_t flags = 0;
   std::uint16_t frequency_lsb_mhz = 1000;
 
+  // No probe lost its signal or saturated: both speeds can be used.
+  bool usable() const { return (flags & (kSignalLost1 | kSignalLost2 | kSaturated1 | kSaturated2)) == 0; }
   double doppler1_hz() const { return doppler1 * (frequency_lsb_mhz * 1e-3); }
   double doppler2_hz() const { return doppler2 * (frequency_lsb_mhz * 1e-3); }
   bool operator==(const Frame&) const = default;

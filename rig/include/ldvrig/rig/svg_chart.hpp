@@ -12,6 +12,9 @@ struct ChartSeries {
   bool line = true;  // else markers
 };
 
+// Text for HTML or SVG: <, >, & and " as entities.
+std::string markup_escape(const std::string& s);
+
 std::string svg_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
                       const std::vector<ChartSeries>& series);
 
