@@ -39,7 +39,9 @@ pkg_check_modules(LIBMODBUS REQUIRED IMPORTED_TARGET libmodbus)
 find_package(Threads REQUIRED)
 
 include(cmake/version.cmake)
+include(cmake/layers.cmake)
 
+add_subdirectory(base)
 add_subdirectory(nav)
 add_subdirectory(firmware_iface)
 add_subdirectory(fixtures)

@@ -30,3 +30,4 @@ add_library(ldvrig_nav
 )
 target_include_directories(ldvrig_nav PUBLIC include)
 target_link_libraries(ldvrig_nav PUBLIC Eigen3::Eigen)
+ldvrig_layer_check(ldvrig_nav)

@@ -5,13 +5,11 @@
 
 #include <pthread.h>
 
-#include <chrono>
+#include "ldvrig/base/monotonic_seconds.hpp"
 
 namespace ldvrig::firmware_iface {
 
-namespace {
-double monotonic_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-}  // namespace
+using base::monotonic_seconds;
 
 struct LdvStream::Queue {
   explicit Queue(std::size_t n) : frames(n) {}
@@ -20,7 +18,7 @@ struct LdvStream::Queue {
 
 LdvStream::LdvStream(LdvDevice& device, const StreamConfig& config)
     : device_(device), config_(config), queue_(std::make_unique<Queue>(config.queue_frames)) {
-  last_data_s_ = monotonic_s();
+  last_data_s_ = monotonic_seconds();
   for (int i = 0; i < config_.transfers; ++i) {
     buffers_.emplace_back(static_cast<std::size_t>(config_.transfer_bytes));
     libusb_transfer* t = libusb_alloc_transfer(0);
@@ -62,7 +60,7 @@ void LdvStream::fail(const std::string& why) {
 }
 
 void LdvStream::handle(libusb_transfer* t) {
-  const double now = monotonic_s();
+  const double now = monotonic_seconds();
   if (t->actual_length > 0) {
     last_data_s_ = now;
     decoded_.clear();

@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "commands.hpp"
-#include "ldvrig/rig/bench_session.hpp"
+#include "ldvrig/rig/bench/bench_session.hpp"
 #include "simulated_bench.hpp"
 
 namespace ldvrig::app {

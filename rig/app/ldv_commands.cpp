@@ -10,9 +10,9 @@
 #include "commands.hpp"
 #include "ldvrig/firmware_iface/ldv_device.hpp"
 #include "ldvrig/fixtures/emulated_ldv.hpp"
-#include "ldvrig/rig/ldv_capture.hpp"
-#include "ldvrig/rig/ldv_identity_json.hpp"
-#include "ldvrig/rig/progress_bar.hpp"
+#include "ldvrig/rig/procedures/ldv_capture.hpp"
+#include "ldvrig/rig/procedures/ldv_identity_json.hpp"
+#include "progress_bar.hpp"
 #include "simulated_ldv_bench.hpp"
 
 namespace ldvrig::app {

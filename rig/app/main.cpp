@@ -8,7 +8,7 @@
 #include <exception>
 
 #include "commands.hpp"
-#include "ldvrig/rig/interrupt.hpp"
+#include "ldvrig/rig/bench/interrupt.hpp"
 #include "ldvrig/version.hpp"
 
 namespace {

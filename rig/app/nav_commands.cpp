@@ -6,10 +6,10 @@
 #include "commands.hpp"
 #include "ldvrig/nav/dead_reckoning.hpp"
 #include "ldvrig/nav/pure_ins.hpp"
-#include "ldvrig/rig/drive_metadata.hpp"
-#include "ldvrig/rig/json_file.hpp"
-#include "ldvrig/rig/nav_outputs.hpp"
-#include "ldvrig/rig/progress_bar.hpp"
+#include "ldvrig/rig/nav_files/drive_metadata.hpp"
+#include "ldvrig/rig/files/json_file.hpp"
+#include "ldvrig/rig/nav_files/nav_outputs.hpp"
+#include "progress_bar.hpp"
 
 namespace ldvrig::app {
 

@@ -2,8 +2,8 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "ldvrig/rig/drive_metadata.hpp"
-#include "ldvrig/rig/json_file.hpp"
+#include "ldvrig/rig/nav_files/drive_metadata.hpp"
+#include "ldvrig/rig/files/json_file.hpp"
 
 namespace ldvrig::app {
 

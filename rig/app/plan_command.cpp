@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "commands.hpp"
-#include "ldvrig/rig/bench_plan_file.hpp"
+#include "ldvrig/rig/procedures/bench_plan_file.hpp"
 
 namespace ldvrig::app {
 

@@ -6,8 +6,8 @@
 #include <cstdlib>
 
 #include "commands.hpp"
-#include "ldvrig/rig/procedures.hpp"
-#include "ldvrig/rig/progress_bar.hpp"
+#include "ldvrig/rig/procedures/procedures.hpp"
+#include "progress_bar.hpp"
 #include "simulated_ldv_bench.hpp"
 
 namespace ldvrig::app {

@@ -1,4 +1,4 @@
-#include "ldvrig/rig/progress_bar.hpp"
+#include "progress_bar.hpp"
 
 #include <unistd.h>
 

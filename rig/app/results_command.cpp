@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "commands.hpp"
-#include "ldvrig/rig/result_store.hpp"
+#include "ldvrig/rig/records/result_store.hpp"
 
 namespace ldvrig::app {
 

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "ldvrig/rig/interrupt.hpp"
+#include "ldvrig/rig/bench/interrupt.hpp"
 #include "simulated_bench.hpp"
 
 namespace ldvrig::app {

@@ -5,9 +5,9 @@
 
 #include "commands.hpp"
 #include "ldvrig/nav/drive_simulator.hpp"
-#include "ldvrig/rig/drive_metadata.hpp"
-#include "ldvrig/rig/json_file.hpp"
-#include "ldvrig/rig/progress_bar.hpp"
+#include "ldvrig/rig/nav_files/drive_metadata.hpp"
+#include "ldvrig/rig/files/json_file.hpp"
+#include "progress_bar.hpp"
 
 namespace ldvrig::app {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "ldvrig/fixtures/sim_bench_config.hpp"
-#include "ldvrig/rig/station_config.hpp"
+#include "ldvrig/rig/bench/station_config.hpp"
 
 namespace ldvrig::app {
 

@@ -3,7 +3,7 @@ add_executable(nav_benchmarks nav_benchmarks.cpp)
 target_link_libraries(nav_benchmarks PRIVATE ldvrig_nav benchmark::benchmark_main)
 
 add_executable(bench_benchmarks bench_benchmarks.cpp)
-target_link_libraries(bench_benchmarks PRIVATE ldvrig_rig ldvrig_fixtures benchmark::benchmark_main)
+target_link_libraries(bench_benchmarks PRIVATE ldvrig_bench ldvrig_fixtures benchmark::benchmark_main)
 
 add_executable(usb_benchmarks usb_benchmarks.cpp)
 target_link_libraries(usb_benchmarks PRIVATE ldvrig_firmware_host ldvrig_emulated_ldv benchmark::benchmark_main)

@@ -10,7 +10,7 @@
 #include "../rig/pty_pair.hpp"
 #include "ldvrig/fixtures/sim_belt.hpp"
 #include "ldvrig/fixtures/sim_stage.hpp"
-#include "ldvrig/rig/bench_session.hpp"
+#include "ldvrig/rig/bench/bench_session.hpp"
 
 using namespace ldvrig;
 using namespace std::chrono_literals;

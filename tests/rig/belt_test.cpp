@@ -1,7 +1,7 @@
 // The belt driver against the simulated belt, over Modbus TCP on loopback: the simulated belt's
 // own map (signed speed, low word first) and a VFD's (Delta MS300: unsigned speed in 0.01 Hz,
 // direction and run state in two-bit fields).
-#include "ldvrig/rig/belt.hpp"
+#include "ldvrig/rig/bench/belt.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // The emergency path: whatever ends a session by an exception stops the belt and the stage.
-#include "ldvrig/rig/bench_session.hpp"
+#include "ldvrig/rig/bench/bench_session.hpp"
 
 #include <gtest/gtest.h>
 

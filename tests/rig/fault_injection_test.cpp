@@ -5,7 +5,7 @@
 
 #include <functional>
 
-#include "ldvrig/rig/bench_session.hpp"
+#include "ldvrig/rig/bench/bench_session.hpp"
 #include "sim_bench_fixture.hpp"
 
 using namespace ldvrig::rig;

@@ -9,7 +9,7 @@
 
 #include "../nav/test_util.hpp"
 #include "command_output.hpp"
-#include "ldvrig/rig/belt.hpp"
+#include "ldvrig/rig/bench/belt.hpp"
 #include "sim_bench_fixture.hpp"
 
 using namespace ldvrig::rig;

@@ -1,6 +1,6 @@
 // The Modbus link against a real Modbus TCP server on loopback, and the server against an
 // independent client (Debian's mbpoll).
-#include "ldvrig/rig/modbus_link.hpp"
+#include "ldvrig/rig/bench/modbus_link.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 
 #include "ldvrig/fixtures/modbus_server.hpp"
 #include "../nav/test_util.hpp"
-#include "ldvrig/rig/register_codec.hpp"
+#include "ldvrig/rig/registers/register_codec.hpp"
 #include "command_output.hpp"
 #include "pty_pair.hpp"
 

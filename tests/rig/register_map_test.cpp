@@ -1,4 +1,4 @@
-#include "ldvrig/rig/register_map.hpp"
+#include "ldvrig/rig/registers/register_map.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "../nav/test_util.hpp"
-#include "ldvrig/rig/register_codec.hpp"
+#include "ldvrig/rig/registers/register_codec.hpp"
 
 using namespace ldvrig::rig;
 using ::testing::HasSubstr;

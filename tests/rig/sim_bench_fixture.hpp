@@ -8,9 +8,9 @@
 
 #include "ldvrig/fixtures/sim_belt.hpp"
 #include "ldvrig/fixtures/sim_stage.hpp"
-#include "ldvrig/rig/bench_session.hpp"
-#include "ldvrig/rig/mapped_device.hpp"
-#include "ldvrig/rig/station_config.hpp"
+#include "ldvrig/rig/bench/bench_session.hpp"
+#include "ldvrig/rig/bench/mapped_device.hpp"
+#include "ldvrig/rig/bench/station_config.hpp"
 
 namespace ldvrig::test {
 

@@ -1,5 +1,5 @@
 // The stage driver against the simulated stage, over Modbus TCP on loopback.
-#include "ldvrig/rig/stage.hpp"
+#include "ldvrig/rig/bench/stage.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

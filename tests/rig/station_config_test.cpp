@@ -1,4 +1,4 @@
-#include "ldvrig/rig/station_config.hpp"
+#include "ldvrig/rig/bench/station_config.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

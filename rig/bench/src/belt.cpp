@@ -1,4 +1,4 @@
-#include "ldvrig/rig/belt.hpp"
+#include "ldvrig/rig/bench/belt.hpp"
 
 #include <cmath>
 

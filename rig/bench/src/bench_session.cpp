@@ -1,4 +1,4 @@
-#include "ldvrig/rig/bench_session.hpp"
+#include "ldvrig/rig/bench/bench_session.hpp"
 
 #include <cstdio>
 #include <exception>

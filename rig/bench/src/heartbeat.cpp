@@ -1,4 +1,4 @@
-#include "ldvrig/rig/heartbeat.hpp"
+#include "ldvrig/rig/bench/heartbeat.hpp"
 
 #include <chrono>
 

@@ -1,4 +1,4 @@
-#include "ldvrig/rig/interrupt.hpp"
+#include "ldvrig/rig/bench/interrupt.hpp"
 
 #include <csignal>
 #include <string>

@@ -1,12 +1,12 @@
-#include "ldvrig/rig/mapped_device.hpp"
+#include "ldvrig/rig/bench/mapped_device.hpp"
 
 #include <cmath>
 #include <thread>
 
 #include <fmt/format.h>
 
-#include "ldvrig/rig/interrupt.hpp"
-#include "ldvrig/rig/register_codec.hpp"
+#include "ldvrig/rig/bench/interrupt.hpp"
+#include "ldvrig/rig/registers/register_codec.hpp"
 
 namespace ldvrig::rig {
 

@@ -1,4 +1,4 @@
-#include "ldvrig/rig/modbus_link.hpp"
+#include "ldvrig/rig/bench/modbus_link.hpp"
 
 #include <modbus/modbus.h>
 

@@ -1,11 +1,11 @@
-#include "ldvrig/rig/stage.hpp"
+#include "ldvrig/rig/bench/stage.hpp"
 
 #include <cmath>
 #include <numbers>
 
 #include <fmt/format.h>
 
-#include "ldvrig/rig/register_codec.hpp"
+#include "ldvrig/rig/registers/register_codec.hpp"
 
 namespace ldvrig::rig {
 

@@ -1,8 +1,8 @@
-#include "ldvrig/rig/station_config.hpp"
+#include "ldvrig/rig/bench/station_config.hpp"
 
 #include <numbers>
 
-#include "ldvrig/rig/toml_file.hpp"
+#include "ldvrig/rig/files/toml_file.hpp"
 
 namespace ldvrig::rig {
 
@@ -46,8 +46,7 @@ DeviceConfig read_device(const TomlReader& r, const std::string& section) {
 }  // namespace
 
 StationConfig StationConfig::load(const std::filesystem::path& file) {
-  const toml::table t = parse_toml_file(file);
-  const TomlReader r(t, file);
+  const TomlReader r(file);
   StationConfig c;
   c.file = file;
   c.id = r.text("station.id");

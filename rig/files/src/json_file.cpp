@@ -1,4 +1,4 @@
-#include "ldvrig/rig/json_file.hpp"
+#include "ldvrig/rig/files/json_file.hpp"
 
 #include <cmath>
 #include <fstream>

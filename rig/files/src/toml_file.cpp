@@ -1,6 +1,4 @@
-#include "ldvrig/rig/toml_file.hpp"
-
-#include "ldvrig/rig/register_map.hpp"
+#include "ldvrig/rig/files/toml_file.hpp"
 
 namespace ldvrig::rig {
 

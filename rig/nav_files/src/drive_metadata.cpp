@@ -1,8 +1,8 @@
-#include "ldvrig/rig/drive_metadata.hpp"
+#include "ldvrig/rig/nav_files/drive_metadata.hpp"
 
 #include <numbers>
 
-#include "ldvrig/rig/json_file.hpp"
+#include "ldvrig/rig/files/json_file.hpp"
 
 namespace ldvrig::rig {
 

@@ -1,11 +1,11 @@
-#include "ldvrig/rig/nav_outputs.hpp"
+#include "ldvrig/rig/nav_files/nav_outputs.hpp"
 
 #include <fmt/format.h>
 #include <fmt/os.h>
 
 #include <numbers>
 
-#include "ldvrig/rig/json_file.hpp"
+#include "ldvrig/rig/files/json_file.hpp"
 
 namespace ldvrig::rig {
 

@@ -1,4 +1,4 @@
-#include "ldvrig/rig/bench_acquisition.hpp"
+#include "ldvrig/rig/procedures/bench_acquisition.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -7,18 +7,18 @@
 
 #include <fmt/format.h>
 
-#include "ldvrig/rig/interrupt.hpp"
+#include "ldvrig/base/monotonic_seconds.hpp"
+#include "ldvrig/rig/bench/interrupt.hpp"
 
 namespace ldvrig::rig {
 
 namespace fw = firmware_iface;
+using base::monotonic_seconds;
 using namespace std::chrono_literals;
 
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-double monotonic_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 std::unique_ptr<std::FILE, int (*)(std::FILE*)> open_csv(const std::filesystem::path& file, const char* header) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(file.c_str(), "w"), &std::fclose);
@@ -61,12 +61,12 @@ BenchAcquisition::~BenchAcquisition() {
 
 void BenchAcquisition::set_time_limit(double seconds) {
   limit_s_ = seconds;
-  deadline_s_ = monotonic_s() + seconds;
+  deadline_s_ = monotonic_seconds() + seconds;
 }
 
 void BenchAcquisition::check_stream() const {
   if (stream_->ended()) throw std::runtime_error(stream_->error().value_or("the LDV stream ended"));
-  if (deadline_s_ > 0.0 && monotonic_s() > deadline_s_)
+  if (deadline_s_ > 0.0 && monotonic_seconds() > deadline_s_)
     throw ProcedureTimeout(fmt::format("the procedure ran past its time limit of {:.0f} s", limit_s_));
 }
 
@@ -122,12 +122,12 @@ PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
   c.index = next_index_++;
   c.planned = planned;
   drain(-1, nullptr);
-  const double t0 = monotonic_s(), t1 = t0 + planned.dwell_s;
+  const double t0 = monotonic_seconds(), t1 = t0 + planned.dwell_s;
   Stats belt, tilt, rotation, v1, v2;
   std::vector<fw::TimedFrame> frames;
-  while (monotonic_s() < t1) {
+  while (monotonic_seconds() < t1) {
     throw_if_interrupted();
-    const double t = monotonic_s();
+    const double t = monotonic_seconds();
     const double b = bench_.belt().encoder(), ti = bench_.stage().encoder(StageAxis::kTilt),
                  ro = bench_.stage().encoder(StageAxis::kRotation);
     belt.add(b);
@@ -173,12 +173,12 @@ Oscillation BenchAcquisition::oscillate_tilt(double amplitude, int cycles, doubl
   for (int half = 0; half < 2 * cycles; ++half) {
     const double target = half % 2 == 0 ? amplitude : -amplitude;
     s.move_to(StageAxis::kTilt, target, speed, accel);
-    const double deadline = monotonic_s() + 30.0;
+    const double deadline = monotonic_seconds() + 30.0;
     for (;;) {
       throw_if_interrupted();
-      const double before = monotonic_s();
+      const double before = monotonic_seconds();
       const double angle = s.encoder(StageAxis::kTilt);
-      const double t = 0.5 * (before + monotonic_s());  // the read's midpoint
+      const double t = 0.5 * (before + monotonic_seconds());  // the read's midpoint
       out.tilt.push_back({t, angle});
       fmt::print(encoders_out_.get(), "{},{:.6f},{:.6f},{:.5f},{:.5f}\n", index, t, speed_mps, angle / kDeg, 0.0);
       drain(index, &out.frames);

@@ -1,11 +1,11 @@
-#include "ldvrig/rig/bench_plan_file.hpp"
+#include "ldvrig/rig/procedures/bench_plan_file.hpp"
 
 #include <fstream>
 #include <numbers>
 
 #include <fmt/format.h>
 
-#include "ldvrig/rig/toml_file.hpp"
+#include "ldvrig/rig/files/toml_file.hpp"
 
 namespace ldvrig::rig {
 
@@ -14,12 +14,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
 BenchPlan BenchPlan::load(const std::filesystem::path& file) {
-  const toml::table t = parse_toml_file(file);
-  const TomlReader r(t, file);
+  const TomlReader r(file);
   BenchPlan p;
-  p.file = file;
-  p.name = r.text("plan.name");
-  p.version = r.text("plan.version");
+  p.read_identity(r, "plan");
   const int rate = r.integer("plan.rate_hz");
   if (rate < 1 || rate > 50000) r.fail("plan.rate_hz", "must be 1..50000");
   p.rate_hz = static_cast<std::uint32_t>(rate);

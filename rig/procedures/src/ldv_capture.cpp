@@ -1,4 +1,4 @@
-#include "ldvrig/rig/ldv_capture.hpp"
+#include "ldvrig/rig/procedures/ldv_capture.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "ldvrig/rig/interrupt.hpp"
+#include "ldvrig/rig/bench/interrupt.hpp"
 
 namespace ldvrig::rig {
 

@@ -1,4 +1,4 @@
-#include "ldvrig/rig/ldv_identity_json.hpp"
+#include "ldvrig/rig/procedures/ldv_identity_json.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "ldvrig/rig/procedures.hpp"
+#include "ldvrig/rig/procedures/procedures.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -6,12 +6,12 @@
 #include <fmt/format.h>
 
 #include "ldvrig/nav/dynamic_check.hpp"
-#include "ldvrig/rig/bench_acquisition.hpp"
-#include "ldvrig/rig/drive_metadata.hpp"
-#include "ldvrig/rig/html_report.hpp"
-#include "ldvrig/rig/interrupt.hpp"
-#include "ldvrig/rig/json_file.hpp"
-#include "ldvrig/rig/ldv_identity_json.hpp"
+#include "ldvrig/rig/procedures/bench_acquisition.hpp"
+#include "ldvrig/rig/nav_files/drive_metadata.hpp"
+#include "ldvrig/rig/records/html_report.hpp"
+#include "ldvrig/rig/bench/interrupt.hpp"
+#include "ldvrig/rig/files/json_file.hpp"
+#include "ldvrig/rig/procedures/ldv_identity_json.hpp"
 
 namespace ldvrig::rig {
 

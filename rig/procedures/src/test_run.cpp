@@ -1,10 +1,11 @@
-#include "ldvrig/rig/test_run.hpp"
+#include "ldvrig/rig/procedures/test_run.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <ctime>
 
-#include "ldvrig/rig/json_file.hpp"
+#include "ldvrig/rig/files/json_file.hpp"
+#include "ldvrig/rig/files/sha256_file.hpp"
 
 namespace ldvrig::rig {
 

@@ -1,10 +1,10 @@
-#include "ldvrig/rig/html_report.hpp"
+#include "ldvrig/rig/records/html_report.hpp"
 
 #include <fstream>
 
 #include <fmt/format.h>
 
-#include "ldvrig/rig/svg_chart.hpp"
+#include "ldvrig/rig/records/svg_chart.hpp"
 
 namespace ldvrig::rig {
 

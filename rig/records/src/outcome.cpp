@@ -1,4 +1,4 @@
-#include "ldvrig/rig/outcome.hpp"
+#include "ldvrig/rig/records/outcome.hpp"
 
 #include <algorithm>
 

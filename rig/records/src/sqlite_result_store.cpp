@@ -5,7 +5,7 @@
 #include <array>
 #include <stdexcept>
 
-#include "ldvrig/rig/result_store.hpp"
+#include "ldvrig/rig/records/result_store.hpp"
 
 namespace ldvrig::rig {
 

@@ -1,4 +1,4 @@
-#include "ldvrig/rig/svg_chart.hpp"
+#include "ldvrig/rig/records/svg_chart.hpp"
 
 #include <algorithm>
 #include <cmath>

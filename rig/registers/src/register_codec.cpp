@@ -1,4 +1,4 @@
-#include "ldvrig/rig/register_codec.hpp"
+#include "ldvrig/rig/registers/register_codec.hpp"
 
 #include <bit>
 #include <cmath>

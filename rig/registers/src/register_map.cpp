@@ -1,6 +1,6 @@
-#include "ldvrig/rig/register_map.hpp"
+#include "ldvrig/rig/registers/register_map.hpp"
 
-#include "ldvrig/rig/toml_file.hpp"
+#include "ldvrig/rig/files/toml_file.hpp"
 
 namespace ldvrig::rig {
 
@@ -52,6 +52,23 @@ Flag parse_flag(const toml::node& node, const std::filesystem::path& f, const st
   return flag;
 }
 
+// The sections keyed by a register's quantity name ([bits.status], [fault_codes.fault_code]): each
+// must name a quantity of this map and be a table of what the section holds.
+template <class PerRegister>
+void for_each_register_table(const toml::table& t, const char* section, const char* holds,
+                             const std::map<std::string, Quantity>& quantities, const std::filesystem::path& file,
+                             PerRegister per_register) {
+  const toml::table* tables = t[section].as_table();
+  if (tables == nullptr) return;
+  for (const auto& [reg, node] : *tables) {
+    const std::string name(reg.str()), key = std::string(section) + "." + name;
+    if (!quantities.contains(name)) fail(file, key, "names no quantity of this map");
+    const toml::table* table = node.as_table();
+    if (table == nullptr) fail(file, key, std::string("must be ") + holds);
+    per_register(name, key, *table);
+  }
+}
+
 }  // namespace
 
 RegisterMap RegisterMap::load(const std::filesystem::path& file) {
@@ -98,37 +115,27 @@ RegisterMap RegisterMap::load(const std::filesystem::path& file) {
     x.writable = access == "rw";
     m.quantities_[x.name] = x;
   }
-  if (const toml::table* flags = t["bits"].as_table()) {
-    for (const auto& [reg, node] : *flags) {
-      const std::string key = "bits." + std::string(reg.str());
-      if (!m.quantities_.contains(std::string(reg.str()))) fail(file, key, "names no quantity of this map");
-      const toml::table* b = node.as_table();
-      if (b == nullptr) fail(file, key, "must be a table of flags");
-      for (const auto& [flag_name, flag_node] : *b)
-        m.flags_[std::string(reg.str())][std::string(flag_name.str())] =
-            parse_flag(flag_node, file, key + "." + std::string(flag_name.str()));
-    }
-  }
-  if (const toml::table* codes = t["fault_codes"].as_table()) {
-    for (const auto& [reg, node] : *codes) {
-      const std::string key = "fault_codes." + std::string(reg.str());
-      if (!m.quantities_.contains(std::string(reg.str()))) fail(file, key, "names no quantity of this map");
-      const toml::table* c = node.as_table();
-      if (c == nullptr) fail(file, key, "must be a table of \"code\" = \"meaning\"");
-      for (const auto& [code, text] : *c) {
-        const std::string code_key = key + "." + std::string(code.str());
-        int n = -1;
-        try {
-          n = std::stoi(std::string(code.str()));
-        } catch (const std::exception&) {
-        }
-        if (n < 0 || n > 65535) fail(file, code_key, "the key must be a code 0..65535");
-        const auto meaning = text.value<std::string>();
-        if (!meaning) fail(file, code_key, "must be a string saying what the code means");
-        m.fault_texts_[std::string(reg.str())][n] = *meaning;
-      }
-    }
-  }
+  for_each_register_table(t, "bits", "a table of flags", m.quantities_, file,
+                          [&](const std::string& reg, const std::string& key, const toml::table& flags) {
+                            for (const auto& [flag_name, flag_node] : flags)
+                              m.flags_[reg][std::string(flag_name.str())] =
+                                  parse_flag(flag_node, file, key + "." + std::string(flag_name.str()));
+                          });
+  for_each_register_table(t, "fault_codes", "a table of \"code\" = \"meaning\"", m.quantities_, file,
+                          [&](const std::string& reg, const std::string& key, const toml::table& codes) {
+                            for (const auto& [code, text] : codes) {
+                              const std::string code_key = key + "." + std::string(code.str());
+                              int n = -1;
+                              try {
+                                n = std::stoi(std::string(code.str()));
+                              } catch (const std::exception&) {
+                              }
+                              if (n < 0 || n > 65535) fail(file, code_key, "the key must be a code 0..65535");
+                              const auto meaning = text.value<std::string>();
+                              if (!meaning) fail(file, code_key, "must be a string saying what the code means");
+                              m.fault_texts_[reg][n] = *meaning;
+                            }
+                          });
   return m;
 }
 

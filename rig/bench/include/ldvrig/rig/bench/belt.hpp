@@ -8,8 +8,8 @@
 #include <optional>
 #include <string>
 
-#include "ldvrig/rig/mapped_device.hpp"
-#include "ldvrig/rig/stage.hpp"
+#include "ldvrig/rig/bench/mapped_device.hpp"
+#include "ldvrig/rig/bench/stage.hpp"
 
 namespace ldvrig::rig {
 

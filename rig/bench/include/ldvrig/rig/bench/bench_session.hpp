@@ -6,10 +6,10 @@
 #include <memory>
 #include <optional>
 
-#include "ldvrig/rig/belt.hpp"
-#include "ldvrig/rig/heartbeat.hpp"
-#include "ldvrig/rig/stage.hpp"
-#include "ldvrig/rig/station_config.hpp"
+#include "ldvrig/rig/bench/belt.hpp"
+#include "ldvrig/rig/bench/heartbeat.hpp"
+#include "ldvrig/rig/bench/stage.hpp"
+#include "ldvrig/rig/bench/station_config.hpp"
 
 namespace ldvrig::rig {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <thread>
 
-#include "ldvrig/rig/mapped_device.hpp"
+#include "ldvrig/rig/bench/mapped_device.hpp"
 
 namespace ldvrig::rig {
 

@@ -6,8 +6,8 @@
 #include <functional>
 #include <string>
 
-#include "ldvrig/rig/modbus_link.hpp"
-#include "ldvrig/rig/register_map.hpp"
+#include "ldvrig/rig/bench/modbus_link.hpp"
+#include "ldvrig/rig/registers/register_map.hpp"
 
 namespace ldvrig::rig {
 

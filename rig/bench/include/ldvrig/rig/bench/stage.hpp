@@ -6,7 +6,7 @@
 #include <chrono>
 #include <string>
 
-#include "ldvrig/rig/mapped_device.hpp"
+#include "ldvrig/rig/bench/mapped_device.hpp"
 
 namespace ldvrig::rig {
 

@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <string>
 
-#include "ldvrig/rig/belt.hpp"
-#include "ldvrig/rig/modbus_link.hpp"
-#include "ldvrig/rig/stage.hpp"
+#include "ldvrig/rig/bench/belt.hpp"
+#include "ldvrig/rig/bench/modbus_link.hpp"
+#include "ldvrig/rig/bench/stage.hpp"
 
 namespace ldvrig::rig {
 

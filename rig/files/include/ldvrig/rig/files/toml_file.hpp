@@ -8,7 +8,7 @@
 
 #include <toml++/toml.h>
 
-#include "ldvrig/rig/register_map.hpp"
+#include "ldvrig/rig/files/config_error.hpp"
 
 namespace ldvrig::rig {
 
@@ -16,8 +16,9 @@ toml::table parse_toml_file(const std::filesystem::path& file);
 
 class TomlReader {
  public:
-  TomlReader(const toml::table& t, const std::filesystem::path& f) : t_(t), f_(f) {}
+  explicit TomlReader(const std::filesystem::path& file) : t_(parse_toml_file(file)), f_(file) {}
   const std::filesystem::path& file() const { return f_; }
+  const toml::table& table() const { return t_; }
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     throw ConfigError(f_.string() + ": " + key + ": " + what);
@@ -63,8 +64,8 @@ class TomlReader {
   }
 
  private:
-  const toml::table& t_;
-  const std::filesystem::path& f_;
+  toml::table t_;
+  std::filesystem::path f_;
 };
 
 }  // namespace ldvrig::rig

@@ -13,7 +13,7 @@
 #include "ldvrig/firmware_iface/ldv_stream.hpp"
 #include "ldvrig/nav/bench_fit.hpp"
 #include "ldvrig/nav/bench_planner.hpp"
-#include "ldvrig/rig/bench_session.hpp"
+#include "ldvrig/rig/bench/bench_session.hpp"
 
 namespace ldvrig::rig {
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ldvrig/nav/bench_planner.hpp"
+#include "ldvrig/rig/files/versioned_file.hpp"
 
 namespace ldvrig::rig {
 
@@ -16,9 +17,7 @@ struct DynamicCheckPlan {
   double speed_mps = 1.0;
 };
 
-struct BenchPlan {
-  std::filesystem::path file;
-  std::string name, version;
+struct BenchPlan : VersionedFile {
   std::uint32_t rate_hz = 1000;
   std::vector<nav::PlanPose> poses;
   DynamicCheckPlan dynamic;

@@ -9,9 +9,9 @@
 #include <string>
 
 #include "ldvrig/firmware_iface/ldv_device.hpp"
-#include "ldvrig/rig/bench_plan_file.hpp"
-#include "ldvrig/rig/bench_session.hpp"
-#include "ldvrig/rig/test_run.hpp"
+#include "ldvrig/rig/procedures/bench_plan_file.hpp"
+#include "ldvrig/rig/bench/bench_session.hpp"
+#include "ldvrig/rig/procedures/test_run.hpp"
 
 namespace ldvrig::rig {
 

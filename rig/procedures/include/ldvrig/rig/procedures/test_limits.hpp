@@ -6,20 +6,17 @@
 #include <map>
 #include <string>
 
-#include "ldvrig/rig/outcome.hpp"
+#include "ldvrig/rig/files/versioned_file.hpp"
+#include "ldvrig/rig/records/outcome.hpp"
 
 namespace ldvrig::rig {
 
-struct TestLimits {
-  std::filesystem::path file;
-  std::string name, version, sha256;
+struct TestLimits : VersionedFile {
+  std::string sha256;
   std::map<std::string, Limit> limits;
 
   static TestLimits load(const std::filesystem::path& file);  // errors name the file and the key
   const Limit& at(const std::string& measurement) const;      // throws ConfigError naming the file
 };
-
-// SHA-256 of a file's bytes, lower-case hex.
-std::string sha256_of_file(const std::filesystem::path& file);
 
 }  // namespace ldvrig::rig

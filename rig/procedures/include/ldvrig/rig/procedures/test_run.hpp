@@ -12,9 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ldvrig/rig/bench_session.hpp"
-#include "ldvrig/rig/result_store.hpp"
-#include "ldvrig/rig/test_limits.hpp"
+#include "ldvrig/rig/bench/bench_session.hpp"
+#include "ldvrig/rig/records/result_store.hpp"
+#include "ldvrig/rig/procedures/test_limits.hpp"
 
 namespace ldvrig::rig {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "ldvrig/rig/outcome.hpp"
+#include "ldvrig/rig/records/outcome.hpp"
 
 namespace ldvrig::rig {
 

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ldvrig/rig/register_map.hpp"
+#include "ldvrig/rig/registers/register_map.hpp"
 
 namespace ldvrig::rig {
 

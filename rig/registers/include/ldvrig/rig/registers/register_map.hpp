@@ -7,16 +7,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
-#include <stdexcept>
 #include <string>
 
-namespace ldvrig::rig {
+#include "ldvrig/rig/files/config_error.hpp"
 
-// A register map or station configuration that cannot be used; the message names file and key.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace ldvrig::rig {
 
 enum class RegisterType { kU16, kI16, kU32, kI32, kF32 };
 enum class WordOrder { kHighFirst, kLowFirst };  // ABCD, CDAB

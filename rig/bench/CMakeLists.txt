@@ -1,0 +1,14 @@
+# bench: the Modbus bench (links, mapped devices, stage, belt, heartbeats, station, session).
+add_library(ldvrig_bench
+  src/belt.cpp
+  src/bench_session.cpp
+  src/heartbeat.cpp
+  src/interrupt.cpp
+  src/mapped_device.cpp
+  src/modbus_link.cpp
+  src/stage.cpp
+  src/station_config.cpp
+)
+target_include_directories(ldvrig_bench PUBLIC include)
+target_link_libraries(ldvrig_bench PUBLIC ldvrig_registers ldvrig_rig_files Threads::Threads PRIVATE PkgConfig::LIBMODBUS fmt::fmt)
+ldvrig_layer_check(ldvrig_bench)
