@@ -1,6 +1,7 @@
 #include "ldvrig/firmware_iface/clock_sync.hpp"
 
 #include <algorithm>
+#include <vector>
 
 namespace ldvrig::firmware_iface {
 
@@ -8,6 +9,8 @@ namespace {
 constexpr double kWindowS = 1.0;
 constexpr std::size_t kWindows = 60;
 constexpr double kMinimumFitSpanS = 10.0;
+constexpr double kCatchUpRate = 0.5;   // host seconds per device second while the stamps wait for the mapping
+constexpr double kStampStepS = 1e-6;   // the least step between stamps (the device's resolution)
 }  // namespace
 
 double ClockSync::device_seconds(std::uint32_t device_us) const {
@@ -52,22 +55,49 @@ void ClockSync::refit() {
     for (const Minimum& m : minima_) offset_ = std::min(offset_, m.lag_s);
     return;
   }
-  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  // The lower convex hull of the minima (they come in device-time order), then its edge over their
+  // mean time: of all lines below every minimum, the one with the least summed distance to them.
+  struct Point {
+    double x, y;
+  };
+  std::vector<Point> hull;
+  double mean_x = 0.0;
   for (const Minimum& m : minima_) {
-    n += 1;
-    sx += m.device_s;
-    sy += m.lag_s;
-    sxx += m.device_s * m.device_s;
-    sxy += m.device_s * m.lag_s;
+    const Point p{m.device_s, m.lag_s};
+    mean_x += p.x;
+    while (hull.size() >= 2) {
+      const Point& a = hull[hull.size() - 2];
+      const Point& b = hull.back();
+      if ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) > 0.0) break;  // a left turn: b stays
+      hull.pop_back();
+    }
+    hull.push_back(p);
   }
+  mean_x /= static_cast<double>(minima_.size());
+  std::size_t i = 0;
+  while (i + 2 < hull.size() && hull[i + 1].x < mean_x) ++i;
   fitted_ = true;
-  slope_ = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  offset_ = (sy - slope_ * sx) / n;
+  slope_ = (hull[i + 1].y - hull[i].y) / (hull[i + 1].x - hull[i].x);
+  offset_ = hull[i].y - slope_ * hull[i].x;
 }
 
 double ClockSync::to_host(std::uint32_t device_us) const {
   const double d = device_seconds(device_us) - device0_s_;
   return host0_s_ + d + offset_ + slope_ * d;
+}
+
+double ClockSync::stamp(std::uint32_t device_us) {
+  const double d = device_seconds(device_us) - device0_s_;
+  double host = to_host(device_us);
+  if (stamped_) {
+    const double least = d > last_stamp_device_s_ ? last_stamp_host_s_ + kCatchUpRate * (d - last_stamp_device_s_)
+                                                  : last_stamp_host_s_ + kStampStepS;  // a device stamp repeated
+    host = std::max({host, least, last_stamp_host_s_ + kStampStepS});
+  }
+  stamped_ = true;
+  last_stamp_device_s_ = std::max(d, last_stamp_device_s_);
+  last_stamp_host_s_ = host;
+  return host;
 }
 
 }  // namespace ldvrig::firmware_iface

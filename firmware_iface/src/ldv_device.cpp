@@ -129,6 +129,10 @@ void LdvDevice::request_out(Request r, std::uint16_t value, std::uint16_t index,
 DeviceStatus LdvDevice::status() { return DeviceStatus::decode(request_in(Request::kGetStatus, DeviceStatus::kSize, "get status")); }
 
 void LdvDevice::set_rate(std::uint32_t hz) {
+  // Refused here, before anything is sent: the device would only answer with a STALL.
+  if (hz == 0 || hz > identity_.max_rate_hz)
+    throw UsbError(describe() + ": " + std::to_string(hz) + " Hz is not a rate this LDV can do: 1 .. " +
+                   std::to_string(identity_.max_rate_hz) + " Hz (max_rate_hz of its identity)");
   request_out(Request::kSetRate, static_cast<std::uint16_t>(hz & 0xFFFFU), static_cast<std::uint16_t>(hz >> 16), "set rate");
 }
 

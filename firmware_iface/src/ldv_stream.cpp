@@ -56,13 +56,17 @@ void LdvStream::on_transfer(libusb_transfer* t) { static_cast<LdvStream*>(t->use
 void LdvStream::fail(const std::string& why) {
   const std::lock_guard lock(stats_mutex_);
   if (!error_) error_ = device_.describe() + ": " + why;
+  failed_ = true;
   stopping_ = true;
 }
 
 void LdvStream::handle(libusb_transfer* t) {
   const double now = monotonic_seconds();
-  if (t->actual_length > 0) {
+  // Once the stream has failed nothing more is taken in: the transfers still in flight hold frames
+  // from after the failure (another protocol, say), which no reader may take for good ones.
+  if (t->actual_length > 0 && !failed_) {
     last_data_s_ = now;
+    halted_ = false;
     decoded_.clear();
     try {
       decoder_.feed({t->buffer, static_cast<std::size_t>(t->actual_length)}, decoded_);
@@ -73,7 +77,7 @@ void LdvStream::handle(libusb_transfer* t) {
     if (!decoded_.empty()) clock_.observe(decoded_.back().device_time_us, now);
     std::uint64_t overflow = 0;
     for (const Frame& f : decoded_)
-      if (!queue_->frames.try_enqueue({f, clock_.to_host(f.device_time_us)})) ++overflow;
+      if (!queue_->frames.try_enqueue({f, clock_.stamp(f.device_time_us)})) ++overflow;
     const std::lock_guard lock(stats_mutex_);
     stats_.decoder = decoder_.counters();
     stats_.overflow += overflow;
@@ -90,8 +94,12 @@ void LdvStream::handle(libusb_transfer* t) {
     case LIBUSB_TRANSFER_STALL: {
       const int r = libusb_clear_halt(device_.handle(), kStreamEndpoint);
       if (r != 0) fail("endpoint 0x81 stalled and could not be cleared: " + std::string(libusb_error_name(r)));
-      const std::lock_guard lock(stats_mutex_);
-      ++stats_.stalls;
+      // Every transfer in flight ends with the one halt: it is counted once, until data flows again.
+      if (!halted_) {
+        halted_ = true;
+        const std::lock_guard lock(stats_mutex_);
+        ++stats_.halts;
+      }
       break;
     }
     case LIBUSB_TRANSFER_NO_DEVICE: fail("the LDV was disconnected"); break;

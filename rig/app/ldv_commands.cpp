@@ -101,8 +101,11 @@ void add_ldv_command(CLI::App& app, const GlobalOptions& global) {
   CLI::App* capture = ldv->add_subcommand(
       "capture", "Capture --seconds of frames at --rate-hz into --out (the drive format's ldv.csv: t on the host's\n"
                  "monotonic clock, v1, v2 in m/s, valid; then quality1, quality2, flags, sequence). A live line shows\n"
-                 "rate, frames, CRC errors and gaps; the summary counts gaps, CRC errors and overflow. A capture that\n"
-                 "ends early (unplug, timeout) keeps what it got and exits 2.");
+                 "rate, frames, CRC errors and gaps; the summary (and --json) counts what the protocol counts: bytes passed\n"
+                 "over, CRC errors, gaps and missing frames, the host queue's overflow, endpoint halts, and the frames the\n"
+                 "device itself dropped (its GET_STATUS counter, read before and after). t strictly increases. A rate above\n"
+                 "the LDV's max_rate_hz is refused before anything is sent. A capture that ends early (unplug, timeout,\n"
+                 "another protocol) keeps what it got and exits 2.");
   add_ldv_options(capture, *ca);
   capture->add_option("--seconds", request->seconds, "Duration")->required()->check(CLI::PositiveNumber);
   capture->add_option("--rate-hz", request->rate_hz, "Output rate of the LDV")->required()->check(CLI::Range(1, 50000));
@@ -134,14 +137,7 @@ void add_ldv_command(CLI::App& app, const GlobalOptions& global) {
         rig::capture_ldv(dev, *request, [&](double fraction, const std::string& figures) { bar.update(fraction, figures); });
     if (!r.error) bar.finish();
     if (ca->json) {
-      const auto& d = r.stream.decoder;
-      fmt::print("{}\n", nlohmann::json{{"out", request->out.string()}, {"frames", r.frames}, {"expected", r.expected},
-                                        {"seconds", r.wall_s}, {"gaps", d.gaps}, {"missing", d.missing},
-                                        {"crc_errors", d.crc_errors}, {"overflow", r.stream.overflow},
-                                        {"stalls", r.stream.stalls},
-                                        {"drift_ppm", r.stream.drift_ppm ? nlohmann::json(*r.stream.drift_ppm) : nlohmann::json(nullptr)},
-                                        {"error", r.error ? nlohmann::json(*r.error) : nlohmann::json(nullptr)}}
-                             .dump(2));
+      fmt::print("{}\n", r.json(request->out).dump(2));
     } else {
       fmt::print("{}: {}\n", request->out.string(), r.summary());
     }

@@ -33,3 +33,43 @@ TEST(ClockSync, NoDriftClaimedFromUnderTenSeconds) {
   EXPECT_FALSE(sync.drift_ppm());
   EXPECT_NEAR(sync.to_host(4990000), 1.0 + 4.99, 1e-9);
 }
+
+// A busy host: in a third of the seconds every arrival is held back by a further 0.5 to 3 ms (the
+// reading thread not scheduled), which lifts those seconds' minima off the floor. A least-squares
+// line through the minima tilts by tens of ppm; the line below them all does not.
+TEST(ClockSync, SecondsHeldBackByABusyHostDoNotTiltTheDrift) {
+  const double drift = 40e-6;
+  std::mt19937_64 rng(11);
+  std::exponential_distribution<double> latency(1.0 / 0.0005);
+  std::uniform_real_distribution<double> held(0.0005, 0.003);
+  std::bernoulli_distribution busy_second(1.0 / 3.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    ClockSync sync;
+    double extra = 0.0;
+    for (int k = 0; k < 6000; ++k) {  // 60 s at 100 transfers/s
+      if (k % 100 == 0) extra = busy_second(rng) ? held(rng) : 0.0;
+      const double host_true = 100.0 + k * 0.01;
+      const auto device = static_cast<std::uint32_t>(std::llround(k * 0.01 * (1.0 + drift) * 1e6));
+      sync.observe(device, host_true + 0.0002 + extra + latency(rng));
+    }
+    ASSERT_TRUE(sync.drift_ppm());
+    EXPECT_NEAR(*sync.drift_ppm(), 40.0, 1.0) << "trial " << trial;
+  }
+}
+
+// The mapping steps back whenever a lower minimum comes in (here a floor that falls by 1 ms at
+// 3 s, before the drift fit); the stamps of the stream still rise with every frame, by at least
+// half their device spacing, and meet the mapping again.
+TEST(ClockSync, StampsRiseStrictlyWhereTheMappingStepsBack) {
+  ClockSync sync;
+  double last = -1.0;
+  std::uint32_t device = 4'294'000'000u;  // wraps after about a second
+  for (int k = 0; k < 10000; ++k, device += 1000) {  // 10 s at 1 kHz, one frame per transfer
+    const double host_true = 7.0 + k * 0.001;
+    sync.observe(device, host_true + (k < 3000 ? 0.0015 : 0.0005));
+    const double t = sync.stamp(device);
+    ASSERT_GT(t, last + 0.0004) << "frame " << k;
+    last = t;
+  }
+  EXPECT_NEAR(last, sync.to_host(device - 1000), 1e-9);  // caught up
+}

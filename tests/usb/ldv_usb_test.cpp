@@ -55,10 +55,35 @@ TEST(LdvUsb, AnUnknownProtocolVersionIsRefused) {
               ::testing::ThrowsMessage<ProtocolError>(HasSubstr("the LDV speaks protocol 2.0; this ldvrig speaks 1.x")));
 }
 
-TEST(LdvUsb, ARateTheDeviceCannotDoIsRefused) {
-  UsbBench bench;
+TEST(LdvUsb, ARateAboveTheIdentitysMaximumIsRefusedBeforeAnythingIsSent) {
+  ldvrig::fixtures::LdvDut dut = ldvrig::test::test_dut();
+  dut.max_rate_hz = 20000;
+  UsbBench bench(dut);
   LdvDevice ldv(bench.usb);
-  EXPECT_THAT([&] { ldv.set_rate(80000); }, ::testing::ThrowsMessage<UsbError>(HasSubstr("set rate: LIBUSB_ERROR_PIPE")));
+  const std::uint64_t sent = bench.ldv.out_requests();
+  EXPECT_THAT([&] { ldv.set_rate(20001); },
+              ::testing::ThrowsMessage<UsbError>(HasSubstr("20001 Hz is not a rate this LDV can do: 1 .. 20000 Hz (max_rate_hz")));
+  EXPECT_THAT([&] { ldv.set_rate(0); }, ::testing::Throws<UsbError>());
+  EXPECT_EQ(bench.ldv.out_requests(), sent);  // the device heard nothing
+  ldv.set_rate(20000);
+  EXPECT_EQ(bench.ldv.out_requests(), sent + 1);
+  EXPECT_EQ(ldv.status().rate_hz, 20000u);
+}
+
+// At 10 kHz a transfer carries many frames: one frame of protocol 2 lands inside one, the usual
+// protocol follows. The frames before it (in that transfer too) are all kept, the stream ends at
+// once, and nothing after it, from that transfer or any other in flight, reaches the reader.
+TEST(LdvUsb, AFrameOfAnotherMajorMidTransferKeepsTheFramesBeforeItAndNothingAfter) {
+  ldvrig::test::StreamingLdv streaming(10000);
+  auto& [bench, ldv, stream] = streaming;
+  std::vector<TimedFrame> frames = collect(stream, 5000);
+  bench.ldv.send_one_frame_of_protocol(2);
+  const std::vector<TimedFrame> rest = collect(stream, 1'000'000, std::chrono::seconds(10));
+  frames.insert(frames.end(), rest.begin(), rest.end());
+  ASSERT_TRUE(stream.ended());
+  ASSERT_TRUE(stream.error());
+  EXPECT_THAT(*stream.error(), HasSubstr("protocol 2"));
+  expect_every_sequence_once(frames, bench.ldv.protocol_changed_at());
 }
 
 class LosslessCapture : public ::testing::TestWithParam<unsigned> {};
@@ -110,16 +135,17 @@ TEST(LdvUsb, DeviceTimeMapsOntoHostTimeAcrossTheClockWrap) {
 TEST(LdvUsb, TheDeviceClockDriftIsEstimatedOnline) {
   UsbBench bench;  // its crystal runs 40 ppm fast
   LdvDevice ldv(bench.usb);
-  ldv.set_rate(100);
+  ldv.set_rate(1000);
   LdvStream stream(ldv);
   EXPECT_FALSE(stream.stats().drift_ppm);
   ldv.start_stream();
-  const std::vector<TimedFrame> frames = collect(stream, 1250);  // 12.5 s
-  ASSERT_EQ(frames.size(), 1250u);
+  const std::vector<TimedFrame> frames = collect(stream, 30000, std::chrono::seconds(45));  // 30 s
+  ASSERT_EQ(frames.size(), 30000u);
   ASSERT_TRUE(stream.stats().drift_ppm);
-  // Within 20 ppm: on a loaded machine the emulated link's latency floor wanders by a fraction of
-  // a millisecond; the estimator itself is held to 3 ppm by ClockSync's own test.
-  EXPECT_NEAR(*stream.stats().drift_ppm, 40.0, 20.0);
+  // Within 5 ppm whatever else the machine does: the line under the per-second minima is not
+  // tilted by the seconds in which the host was late (ClockSync's own tests, and the figures of
+  // 20 runs beside a CPU hog in docs/benchmarks.md).
+  EXPECT_NEAR(*stream.stats().drift_ppm, 40.0, 5.0);
 }
 
 TEST(LdvUsb, CorruptedFramesAreCountedAndSkippedWithoutLosingTheirNeighbours) {
@@ -160,7 +186,7 @@ TEST(LdvUsb, AStalledEndpointIsClearedAndNothingIsLost) {
   std::vector<TimedFrame> all = before;
   all.insert(all.end(), after.begin(), after.end());
   expect_every_sequence_once(all, 1000);
-  EXPECT_EQ(stream.stats().stalls, 1u);
+  EXPECT_EQ(stream.stats().halts, 1u);
   EXPECT_FALSE(stream.error());
 }
 

@@ -16,18 +16,50 @@ namespace fw = firmware_iface;
 
 namespace {
 
-std::string figures(const CaptureResult& r) {
-  const fw::DecoderCounters& d = r.stream.decoder;
-  return fmt::format("{} gaps ({} frames missing), {} CRC errors, {} overflow, {} stalls", d.gaps, d.missing, d.crc_errors,
-                     r.stream.overflow, r.stream.stalls);
+std::optional<std::uint32_t> dropped_counter(fw::LdvDevice& ldv) {
+  try {
+    return ldv.status().frames_dropped;
+  } catch (const std::exception&) {
+    return std::nullopt;  // a device that cannot answer cannot say; the summary says "unknown"
+  }
 }
 
 }  // namespace
 
+std::optional<std::uint64_t> CaptureResult::device_dropped() const {
+  if (!device_dropped_before || !device_dropped_after) return std::nullopt;
+  return static_cast<std::uint32_t>(*device_dropped_after - *device_dropped_before);  // the counter may wrap
+}
+
 std::string CaptureResult::summary() const {
-  return fmt::format("{} of {} frames in {:.2f} s ({:.0f} Hz): {}; device clock {}", frames, expected, wall_s,
-                     wall_s > 0 ? static_cast<double>(frames) / wall_s : 0.0, figures(*this),
-                     stream.drift_ppm ? fmt::format("{:+.1f} ppm", *stream.drift_ppm) : "drift not yet known (under 10 s)");
+  const fw::DecoderCounters& d = stream.decoder;
+  const auto dropped = device_dropped();
+  return fmt::format(
+      "{} of {} frames in {:.2f} s ({:.0f} Hz): {} bytes passed over, {} CRC errors, {} gaps ({} frames missing), {} host queue "
+      "overflow, {} endpoint halts, {} dropped by the device; device clock {}",
+      frames, expected, wall_s, wall_s > 0 ? static_cast<double>(frames) / wall_s : 0.0, d.bytes_skipped, d.crc_errors, d.gaps,
+      d.missing, stream.overflow, stream.halts, dropped ? std::to_string(*dropped) : "unknown",
+      stream.drift_ppm ? fmt::format("{:+.1f} ppm", *stream.drift_ppm) : "drift not yet known (under 10 s)");
+}
+
+nlohmann::json CaptureResult::json(const std::filesystem::path& out) const {
+  const fw::DecoderCounters& d = stream.decoder;
+  const auto or_null = [](const auto& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  return {{"out", out.string()},
+          {"frames", frames},
+          {"expected", expected},
+          {"seconds", wall_s},
+          {"bytes_skipped", d.bytes_skipped},
+          {"crc_errors", d.crc_errors},
+          {"gaps", d.gaps},
+          {"missing", d.missing},
+          {"overflow", stream.overflow},
+          {"endpoint_halts", stream.halts},
+          {"device_dropped", or_null(device_dropped())},
+          {"device_dropped_before", or_null(device_dropped_before)},
+          {"device_dropped_after", or_null(device_dropped_after)},
+          {"drift_ppm", or_null(stream.drift_ppm)},
+          {"error", or_null(error)}};
 }
 
 CaptureResult capture_ldv(fw::LdvDevice& ldv, const CaptureRequest& request, const CaptureProgress& progress,
@@ -40,6 +72,7 @@ CaptureResult capture_ldv(fw::LdvDevice& ldv, const CaptureRequest& request, con
   CaptureResult result;
   result.expected = static_cast<std::uint64_t>(std::llround(request.seconds * request.rate_hz));
   ldv.set_rate(request.rate_hz);
+  result.device_dropped_before = dropped_counter(ldv);
   fw::LdvStream stream(ldv, stream_config);
   ldv.start_stream();
   const auto start = std::chrono::steady_clock::now();
@@ -60,7 +93,8 @@ CaptureResult capture_ldv(fw::LdvDevice& ldv, const CaptureRequest& request, con
       line.clear();
       fmt::format_to(std::back_inserter(line), "{:.6f},{:.7f},{:.7f},{},{},{},{},{}\n", t.host_time_s, half_lambda * f.doppler1_hz(),
                      half_lambda * f.doppler2_hz(), f.usable() ? 1 : 0, f.quality1, f.quality2, f.flags, f.sequence);
-      std::fwrite(line.data(), 1, line.size(), out.get());
+      if (std::fwrite(line.data(), 1, line.size(), out.get()) != line.size())
+        throw std::runtime_error(request.out.string() + ": write failed (disk full?)");
       ++result.frames;
       const auto now = std::chrono::steady_clock::now();
       if (now - last_progress > std::chrono::milliseconds(200)) {
@@ -81,7 +115,10 @@ CaptureResult capture_ldv(fw::LdvDevice& ldv, const CaptureRequest& request, con
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.error = stream.error();
-  if (!result.error) ldv.stop_stream();
+  if (!result.error) {
+    ldv.stop_stream();
+    result.device_dropped_after = dropped_counter(ldv);
+  }
   result.stream = stream.stats();
   if (std::fflush(out.get()) != 0) throw std::runtime_error(request.out.string() + ": write failed");
   return result;

@@ -43,7 +43,7 @@ struct StreamStats {
   std::uint64_t overflow = 0;   // frames dropped because the queue was full
   std::uint64_t transfers = 0;  // completed with data
   std::uint64_t bytes = 0;
-  std::uint64_t stalls = 0;     // cleared and resumed
+  std::uint64_t halts = 0;      // endpoint halts, cleared and resumed (one halt, however many transfers it ended)
   std::optional<double> drift_ppm;  // of the device clock against the host's, once known (10 s)
 };
 
@@ -78,9 +78,10 @@ class LdvStream {
   std::vector<Frame> decoded_;  // event thread only
   FrameDecoder decoder_;        // event thread only
   ClockSync clock_;             // event thread only
+  bool halted_ = false;         // event thread only: a halt seen and no data since
   double last_data_s_ = 0.0;    // event thread only
   std::atomic<int> in_flight_{0};
-  std::atomic<bool> stopping_{false}, ended_{false};
+  std::atomic<bool> stopping_{false}, ended_{false}, failed_{false};
   mutable std::mutex stats_mutex_;
   StreamStats stats_;
   std::optional<std::string> error_;

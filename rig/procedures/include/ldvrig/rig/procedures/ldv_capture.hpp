@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "ldvrig/firmware_iface/ldv_stream.hpp"
 
 namespace ldvrig::rig {
@@ -24,9 +26,17 @@ struct CaptureResult {
   std::uint64_t expected = 0;
   double wall_s = 0.0;
   firmware_iface::StreamStats stream;
+  // The device's own dropped-frame counter (GET_STATUS) before the stream started and after it
+  // stopped; unknown where the device could not be asked (it was unplugged, say).
+  std::optional<std::uint32_t> device_dropped_before, device_dropped_after;
   std::optional<std::string> error;  // why it ended early
 
-  std::string summary() const;  // "20000 frames in 2.00 s (10000 Hz): 0 gaps, 0 CRC errors, 0 overflow, 0 stalls"
+  // Frames the device dropped during the capture, where both counts are known.
+  std::optional<std::uint64_t> device_dropped() const;
+  // "20000 of 20000 frames in 2.00 s (10000 Hz): 0 bytes passed over, 0 CRC errors, 0 gaps (0 frames
+  // missing), 0 host queue overflow, 0 endpoint halts, 0 dropped by the device; device clock +40.1 ppm"
+  std::string summary() const;
+  nlohmann::json json(const std::filesystem::path& out) const;  // the same, for `ldv capture --json`
 };
 
 // Progress: the fraction done and a line of figures for a progress bar.
