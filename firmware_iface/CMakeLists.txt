@@ -12,3 +12,6 @@ add_library(ldvrig_firmware_host src/clock_sync.cpp src/ldv_device.cpp src/ldv_s
 target_include_directories(ldvrig_firmware_host PUBLIC include)
 target_link_libraries(ldvrig_firmware_host PUBLIC ldvrig_firmware_codec PkgConfig::LIBUSB Threads::Threads PRIVATE ldvrig_base)
 ldvrig_layer_check(ldvrig_firmware_host)
+
+# The udev rule that lets a non-root operator open the LDV (udev/README.md).
+install(FILES udev/70-ldvrig-ldv.rules DESTINATION lib/udev/rules.d)

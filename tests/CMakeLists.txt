@@ -38,8 +38,9 @@ if(LDVRIG_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
-add_executable(firmware_tests firmware/clock_sync_test.cpp firmware/frame_codec_test.cpp)
-target_link_libraries(firmware_tests PRIVATE ldvrig_firmware_host GTest::gmock GTest::gtest_main)
+add_executable(firmware_tests firmware/clock_sync_test.cpp firmware/frame_codec_test.cpp firmware/udev_rule_test.cpp)
+target_link_libraries(firmware_tests PRIVATE ldvrig_firmware_host fmt::fmt GTest::gmock GTest::gtest_main)
+target_compile_definitions(firmware_tests PRIVATE LDVRIG_UDEV_RULE="${CMAKE_SOURCE_DIR}/firmware_iface/udev/70-ldvrig-ldv.rules")
 gtest_discover_tests(firmware_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # The USB side, through the real libusb code path under umockdev: every test runs under

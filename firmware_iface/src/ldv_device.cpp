@@ -8,7 +8,11 @@ namespace ldvrig::firmware_iface {
 
 namespace {
 
-std::string reason(int code) { return std::string(libusb_error_name(code)) + ": " + libusb_strerror(code); }
+std::string reason(int code) {
+  std::string r = std::string(libusb_error_name(code)) + ": " + libusb_strerror(code);
+  if (code == LIBUSB_ERROR_ACCESS) r += "; as a normal user install the udev rule (firmware_iface/udev/README.md)";
+  return r;
+}
 
 std::string string_descriptor(libusb_device_handle* h, std::uint8_t index) {
   if (index == 0) return "";

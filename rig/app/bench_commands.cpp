@@ -28,15 +28,16 @@ void add_bench_options(CLI::App* cmd, BenchArgs& a) {
 }
 
 // Runs work on a session of the configured or simulated bench, once refuse(station) has passed:
-// a command the soft limits refuse opens no session and sends nothing.
-void with_bench(const BenchArgs& a, const std::function<void(rig::BenchSession&, bool simulated)>& work,
+// a command the soft limits refuse opens no session and sends nothing. A status command's session
+// is read-only: it takes no lock and writes nothing (no watchdog, no heartbeat, no stop).
+void with_bench(const BenchArgs& a, rig::SessionMode mode, const std::function<void(rig::BenchSession&, bool simulated)>& work,
                 const std::function<void(const rig::StationConfig&)>& refuse = {}) {
   if (!a.sim && !a.station) throw std::invalid_argument("say which bench: --station FILE or --sim");
   std::unique_ptr<SimulatedBench> sim;
   if (a.sim) sim = std::make_unique<SimulatedBench>();
   const rig::StationConfig station = sim ? sim->station() : rig::StationConfig::load(*a.station);
   if (refuse) refuse(station);
-  rig::BenchSession session(station);
+  rig::BenchSession session(station, mode);
   work(session, a.sim);
 }
 
@@ -90,13 +91,13 @@ void add_stage_command(CLI::App& app, const GlobalOptions&) {
   auto sa = std::make_shared<BenchArgs>();
   CLI::App* status = stage->add_subcommand("status", "Print both axes' encoder position, velocity and flags");
   add_bench_options(status, *sa);
-  status->callback([sa] { with_bench(*sa, [&](rig::BenchSession& s, bool) { print_stage(s.stage(), sa->json); }); });
+  status->callback([sa] { with_bench(*sa, rig::SessionMode::kReadOnly, [&](rig::BenchSession& s, bool) { print_stage(s.stage(), sa->json); }); });
 
   auto ha = std::make_shared<BenchArgs>();
   CLI::App* home = stage->add_subcommand("home", "Enable and home both axes, and wait until they have settled at zero");
   add_bench_options(home, *ha);
   home->callback([ha] {
-    with_bench(*ha, [&](rig::BenchSession& s, bool) {
+    with_bench(*ha, rig::SessionMode::kControl, [&](rig::BenchSession& s, bool) {
       home_both(s.stage());
       print_stage(s.stage(), ha->json);
     });
@@ -121,7 +122,7 @@ void add_stage_command(CLI::App& app, const GlobalOptions&) {
                                                        {rig::StageAxis::kRotation, ma->rot_deg * kDeg}};
     const double speed = ma->speed_deg_s * kDeg, accel = ma->accel_deg_s2 * kDeg;
     with_bench(
-        *ma,
+        *ma, rig::SessionMode::kControl,
         [&](rig::BenchSession& s, bool simulated) {
           if (simulated) home_both(s.stage());
           for (const auto& [axis, goal] : goals) s.stage().move_to(axis, goal, speed, accel);
@@ -150,7 +151,7 @@ void add_belt_command(CLI::App& app, const GlobalOptions&) {
   run->add_option("--speed-mps", ra->speed_mps, "Surface speed, m/s (negative runs backwards)")->required();
   run->callback([ra] {
     with_bench(
-        *ra,
+        *ra, rig::SessionMode::kControl,
         [&](rig::BenchSession& s, bool) {
           s.belt().run(ra->speed_mps);
           s.belt().wait_at_speed(ra->speed_mps, 0.01, 200ms, 60s);
@@ -163,7 +164,7 @@ void add_belt_command(CLI::App& app, const GlobalOptions&) {
   CLI::App* stop = belt->add_subcommand("stop", "Stop the belt and wait until it is at rest");
   add_bench_options(stop, *sa);
   stop->callback([sa] {
-    with_bench(*sa, [&](rig::BenchSession& s, bool) {
+    with_bench(*sa, rig::SessionMode::kControl, [&](rig::BenchSession& s, bool) {
       s.belt().stop();
       s.belt().wait_at_speed(0.0, 0.01, 200ms, 60s);
       print_belt(s.belt(), sa->json);
@@ -173,7 +174,7 @@ void add_belt_command(CLI::App& app, const GlobalOptions&) {
   auto ta = std::make_shared<BenchArgs>();
   CLI::App* status = belt->add_subcommand("status", "Print the belt's encoder speed and flags");
   add_bench_options(status, *ta);
-  status->callback([ta] { with_bench(*ta, [&](rig::BenchSession& s, bool) { print_belt(s.belt(), ta->json); }); });
+  status->callback([ta] { with_bench(*ta, rig::SessionMode::kReadOnly, [&](rig::BenchSession& s, bool) { print_belt(s.belt(), ta->json); }); });
 }
 
 }  // namespace ldvrig::app

@@ -34,8 +34,9 @@ SimulatedBench::SimulatedBench(const fixtures::SimBenchConfig& c)
   station_.stage = client_of(c.stage, stage_);
   station_.belt = client_of(c.belt, belt_);
   const std::string source = "the simulated bench's limits";
-  station_.tilt = {-20 * kDeg, 20 * kDeg, 30 * kDeg, 100 * kDeg, source};
-  station_.rotation = {-45 * kDeg, 45 * kDeg, 30 * kDeg, 100 * kDeg, source};
+  station_.tilt = {-20 * kDeg, 20 * kDeg, 30 * kDeg, 100 * kDeg, source, "tilt_deg", "axis_max_speed_deg_s", "axis_max_acceleration_deg_s2"};
+  station_.rotation = {-45 * kDeg, 45 * kDeg, 30 * kDeg, 100 * kDeg, source, "rotation_deg", "axis_max_speed_deg_s",
+                       "axis_max_acceleration_deg_s2"};
   station_.belt_limits = {3.0, source};
 }
 

@@ -1,6 +1,7 @@
 # bench: the Modbus bench (links, mapped devices, stage, belt, heartbeats, station, session).
 add_library(ldvrig_bench
   src/belt.cpp
+  src/bench_lock.cpp
   src/bench_session.cpp
   src/heartbeat.cpp
   src/interrupt.cpp

@@ -81,7 +81,8 @@ void BM_TiltMove10DegToSettled(benchmark::State& state) {
   rig::LinkConfig c;
   c.port = sim.server().port();
   rig::ModbusLink link(c);
-  const rig::AxisLimits limits{-20 * kDeg, 20 * kDeg, 30 * kDeg, 100 * kDeg, "bench"};
+  const rig::AxisLimits limits{-20 * kDeg, 20 * kDeg, 30 * kDeg, 100 * kDeg, "bench", "tilt_deg", "axis_max_speed_deg_s",
+                               "axis_max_acceleration_deg_s2"};
   rig::Stage stage(link, map, limits, limits);
   stage.enable(rig::StageAxis::kTilt);
   stage.home(rig::StageAxis::kTilt);

@@ -301,6 +301,41 @@ struct SimBenchProcess {
 };
 }  // namespace
 
+// The scenario: a status command beside a mover, then the mover killed. The status command
+// wrote nothing, so the mover's watchdog still stands and brings the stage to rest; a second mover
+// is refused naming the first.
+TEST_F(Cli, OneMoverPerBenchAndAStatusCommandLeavesItsWatchdogArmed) {
+  SimBenchProcess bench("", scratch_.path());
+  ASSERT_TRUE(bench.ready) << slurp(scratch_.path() / "bg-err.txt");
+  const std::string station = " --station " + bench.station.string();
+  ASSERT_EQ(run_ldvrig("stage home" + station, scratch_.path()).exit_code, 0);
+  const auto mover_out = scratch_.path() / "mover";
+  std::filesystem::create_directories(mover_out);
+  Spawned mover("stage move --tilt-deg 15 --rot-deg 0 --speed-deg-s 1" + station, mover_out);  // 15 s of travel
+  ASSERT_TRUE(eventually([&] {
+    const Result s = run_ldvrig("stage status --json" + station, scratch_.path());
+    return s.exit_code == 0 && nlohmann::json::parse(s.out)["tilt"]["moving"].get<bool>();
+  }));
+  Result r = run_ldvrig("belt run --speed-mps 1" + station, scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("the bench is controlled by another session (pid " + std::to_string(mover.pid) + ": "));
+  EXPECT_THAT(r.err, HasSubstr("stage move --tilt-deg 15"));
+  r = run_ldvrig("belt status" + station, scratch_.path());  // read-only: no lock needed, nothing written
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  kill(mover.pid, SIGKILL);
+  mover.wait_exit();
+  // The stage's watchdog (1 s) brakes the axis: it stops short of 15 deg with the watchdog's code.
+  nlohmann::json tilt;
+  EXPECT_TRUE(eventually([&] {
+    const Result s = run_ldvrig("stage status --json" + station, scratch_.path());
+    if (s.exit_code != 0) return false;
+    tilt = nlohmann::json::parse(s.out)["tilt"];
+    return !tilt["moving"].get<bool>() && tilt["fault_code"].get<int>() == 3;
+  }));
+  EXPECT_LT(tilt["position_deg"].get<double>(), 14.0);
+  EXPECT_EQ(run_ldvrig("stage home" + station, scratch_.path()).exit_code, 0);  // the lock died with the mover
+}
+
 TEST_F(Cli, SimBenchInjectsTheConfiguredFaultAndTheMoveEndsWithItsCode) {
   SimBenchProcess bench("[[stage.faults]]\nkind = \"following_error\"\naxis = \"tilt\"\nafter_s = 0.3\n", scratch_.path());
   ASSERT_TRUE(bench.ready) << slurp(scratch_.path() / "bg-err.txt");

@@ -27,7 +27,8 @@ struct Bench {
     c.port = sim.server().port();
     return c;
   }()};
-  AxisLimits limits{-20 * kDeg, 20 * kDeg, 30 * kDeg, 100 * kDeg, "station.toml: limits.tilt"};
+  AxisLimits limits{-20 * kDeg, 20 * kDeg, 30 * kDeg, 100 * kDeg, "station.toml", "limits.tilt_deg", "limits.axis_max_speed_deg_s",
+                    "limits.axis_max_acceleration_deg_s2"};
   Stage stage{link, map, limits, limits};
 };
 }  // namespace
@@ -64,10 +65,35 @@ TEST(Stage, SoftLimitsRefuseWithoutSendingAnything) {
   EXPECT_EQ(b.sim.server().requests(), before);
 }
 
-TEST(Stage, AMoveBeforeHomingDoesNotMove) {
+TEST(Stage, AMoveOnAnAxisThatIsNotHomedIsRefusedAtOnce) {
   Bench b;
   b.stage.enable(StageAxis::kRotation);
-  b.stage.move_to(StageAxis::kRotation, 5 * kDeg, 10 * kDeg, 50 * kDeg);
-  EXPECT_THROW(b.stage.wait_settled(StageAxis::kRotation, 5 * kDeg, 0.001 * kDeg, 50ms, 300ms), std::runtime_error);
+  try {
+    b.stage.move_to(StageAxis::kRotation, 5 * kDeg, 10 * kDeg, 50 * kDeg);
+    FAIL() << "no NotHomed";
+  } catch (const NotHomed& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the rotation axis is not homed: run `ldvrig stage home` first"));
+  }
   EXPECT_FALSE(b.stage.status(StageAxis::kRotation).homed);
+  EXPECT_NEAR(b.sim.true_position("rotation"), 0.0, 1e-9);
+}
+
+// A speed or acceleration of zero, below zero or not a number would be sent as a move that never
+// ends; one above its limit names its own key of the station file.
+TEST(Stage, SpeedAndAccelerationMustBeAboveZeroAndWithinTheirOwnLimits) {
+  Bench b;
+  const std::uint64_t before = b.sim.server().requests();
+  for (const double bad : {0.0, -10.0, std::nan("")}) {
+    EXPECT_THAT([&] { b.stage.move_to(StageAxis::kTilt, 1 * kDeg, bad * kDeg, 50 * kDeg); },
+                ::testing::ThrowsMessage<LimitError>(HasSubstr("tilt speed"))) << bad;
+    EXPECT_THAT([&] { b.stage.move_to(StageAxis::kTilt, 1 * kDeg, 10 * kDeg, bad * kDeg); },
+                ::testing::ThrowsMessage<LimitError>(HasSubstr("tilt acceleration"))) << bad;
+  }
+  EXPECT_THAT([&] { b.stage.move_to(StageAxis::kTilt, 1 * kDeg, 0.0, 50 * kDeg); },
+              ::testing::ThrowsMessage<LimitError>(HasSubstr("must be above 0")));
+  EXPECT_THAT([&] { b.stage.move_to(StageAxis::kTilt, 1 * kDeg, 1000 * kDeg, 50 * kDeg); },
+              ::testing::ThrowsMessage<LimitError>(HasSubstr("limits.axis_max_speed_deg_s")));
+  EXPECT_THAT([&] { b.stage.move_to(StageAxis::kTilt, 1 * kDeg, 10 * kDeg, 1e5 * kDeg); },
+              ::testing::ThrowsMessage<LimitError>(HasSubstr("limits.axis_max_acceleration_deg_s2")));
+  EXPECT_EQ(b.sim.server().requests(), before);
 }

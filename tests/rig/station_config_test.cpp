@@ -54,7 +54,9 @@ TEST(StationConfig, LoadsTheExample) {
   EXPECT_EQ(c.belt.link.unit_id, 2);
   EXPECT_NEAR(c.tilt.max_rad, 20.0 * std::numbers::pi / 180.0, 1e-12);
   EXPECT_DOUBLE_EQ(c.belt_limits.max_speed_mps, 3.0);
-  EXPECT_THAT(c.tilt.source, HasSubstr("limits.tilt_deg"));
+  EXPECT_THAT(c.tilt.source, HasSubstr("example-station.toml"));
+  EXPECT_EQ(c.tilt.range_key, "limits.tilt_deg");
+  EXPECT_EQ(c.rotation.range_key, "limits.rotation_deg");
 }
 
 TEST(StationConfig, ErrorsNameTheFileAndTheKey) {

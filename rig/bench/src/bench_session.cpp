@@ -8,10 +8,19 @@
 
 namespace ldvrig::rig {
 
-BenchSession::BenchSession(const StationConfig& c)
-    : config_(c), stage_map_(RegisterMap::load(c.stage.map)), belt_map_(RegisterMap::load(c.belt.map)),
+BenchSession::BenchSession(const StationConfig& c, SessionMode mode)
+    : mode_(mode),
+      lock_(mode == SessionMode::kControl
+                ? std::make_unique<BenchLock>(std::vector<LinkConfig>{c.stage.link, c.belt.link}, c.lock_dir, this_command_line())
+                : nullptr),
+      config_(c), stage_map_(RegisterMap::load(c.stage.map)), belt_map_(RegisterMap::load(c.belt.map)),
       stage_link_(c.stage.link), belt_link_(c.belt.link), stage_(stage_link_, stage_map_, c.tilt, c.rotation),
       belt_(belt_link_, belt_map_, c.belt_limits), uncaught_at_start_(std::uncaught_exceptions()) {
+  if (mode_ == SessionMode::kReadOnly) {
+    stage_link_.refuse_writes();
+    belt_link_.refuse_writes();
+    return;
+  }
   if (c.stage.watchdog_s > 0.0 && Heartbeat::supported(stage_map_)) stage_heartbeat_.emplace(stage_link_, stage_map_, c.stage.watchdog_s);
   if (c.belt.watchdog_s > 0.0 && Heartbeat::supported(belt_map_)) belt_heartbeat_.emplace(belt_link_, belt_map_, c.belt.watchdog_s);
 }
@@ -24,6 +33,7 @@ BenchSession::~BenchSession() {
 
 std::vector<std::string> BenchSession::safe_stop() {
   std::vector<std::string> errors;
+  if (mode_ == SessionMode::kReadOnly) return errors;
   const auto attempt = [&](auto&& step) {
     try {
       step();

@@ -93,6 +93,8 @@ std::vector<std::uint16_t> ModbusLink::read(int address, int count) {
 
 void ModbusLink::write(int address, std::span<const std::uint16_t> words) {
   const int n = static_cast<int>(words.size());
+  if (writes_refused_)
+    throw ReadOnlyLink(describe() + ": a read-only command may not write (" + registers(address, n) + "); nothing was sent");
   attempt("write holding " + registers(address, n),
           [&](modbus_t* ctx) { return modbus_write_registers(ctx, address, n, words.data()) == n ? 0 : -1; });
 }

@@ -13,10 +13,19 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 void check(double value, double lo, double hi, const std::string& what, const std::string& unit, double to_unit,
-           const std::string& source) {
+           const std::string& source, const std::string& key) {
   if (!(value >= lo && value <= hi))
-    throw LimitError(fmt::format("{} {:.4f} {} is outside the soft limits [{:.4f}, {:.4f}] {} ({}); nothing was sent", what,
-                                 value / to_unit, unit, lo / to_unit, hi / to_unit, unit, source));
+    throw LimitError(fmt::format("{} {:.4f} {} is outside the soft limits [{:.4f}, {:.4f}] {} ({}: {}); nothing was sent", what,
+                                 value / to_unit, unit, lo / to_unit, hi / to_unit, unit, source, key));
+}
+
+// A speed or an acceleration of a move: above zero (a move at no speed never ends), at most its limit.
+void check_rate(double value, double hi, const std::string& what, const std::string& unit, const std::string& source,
+                const std::string& key) {
+  if (!(value > 0.0))
+    throw LimitError(fmt::format("{} {:.4f} {} must be above 0 (a move at no speed never ends); nothing was sent", what,
+                                 value / kDeg, unit));
+  check(value, 0.0, hi, what, unit, kDeg, source, key);
 }
 }  // namespace
 
@@ -59,14 +68,16 @@ void Stage::reset_fault(StageAxis a) { device_.pulse(std::string(axis_name(a)) +
 
 void check_axis_move(const AxisLimits& l, StageAxis a, double position, double speed, double accel) {
   const std::string n = axis_name(a);
-  check(position, l.min_rad, l.max_rad, n + " target", "deg", kDeg, l.source);
-  check(speed, 0.0, l.max_speed_rad_s, n + " speed", "deg/s", kDeg, l.source);
-  check(accel, 0.0, l.max_accel_rad_s2, n + " acceleration", "deg/s^2", kDeg, l.source);
+  check(position, l.min_rad, l.max_rad, n + " target", "deg", kDeg, l.source, l.range_key);
+  check_rate(speed, l.max_speed_rad_s, n + " speed", "deg/s", l.source, l.speed_key);
+  check_rate(accel, l.max_accel_rad_s2, n + " acceleration", "deg/s^2", l.source, l.accel_key);
 }
 
 void Stage::move_to(StageAxis a, double position, double speed, double accel) {
   check_axis_move(limits(a), a, position, speed, accel);
   const std::string n = axis_name(a);
+  if (!status(a).homed)
+    throw NotHomed(fmt::format("{}: the {} axis is not homed: run `ldvrig stage home` first; no move was sent", device_.describe(), n));
   device_.write(n + "_target", position);
   device_.write(n + "_speed", speed);
   device_.write(n + "_acceleration", accel);

@@ -50,13 +50,15 @@ StationConfig StationConfig::load(const std::filesystem::path& file) {
   StationConfig c;
   c.file = file;
   c.id = r.text("station.id");
+  if (const std::string dir = r.text("station.lock_dir", ""); !dir.empty()) c.lock_dir = file.parent_path() / dir;
   c.stage = read_device(r, "stage");
   c.belt = read_device(r, "belt");
   const double vmax = r.positive("limits.axis_max_speed_deg_s") * kDeg;
   const double amax = r.positive("limits.axis_max_acceleration_deg_s2") * kDeg;
   const auto axis = [&](const std::string& key) {
     const auto [lo, hi] = r.range(key);
-    return AxisLimits{lo * kDeg, hi * kDeg, vmax, amax, file.string() + ": " + key};
+    return AxisLimits{lo * kDeg, hi * kDeg, vmax, amax, file.string(), key, "limits.axis_max_speed_deg_s",
+                      "limits.axis_max_acceleration_deg_s2"};
   };
   c.tilt = axis("limits.tilt_deg");
   c.rotation = axis("limits.rotation_deg");

@@ -3,20 +3,29 @@
 // stage and belt drivers, a heartbeat for each device whose map has a watchdog, and the one
 // emergency path that stops the belt and brings the stage to rest, whatever ended the work. When
 // the link itself is lost, the devices' watchdogs stop them.
+//
+// A session either controls the bench or only reads it. A controlling session holds the bench's
+// lock (BenchLock: one controller at a time), arms the watchdogs and owns the emergency path. A
+// read-only session (status commands) takes no lock and writes nothing: no watchdog, no heartbeat,
+// no stop; its links refuse every write, so that it cannot disturb the session that controls.
 #include <memory>
 #include <optional>
 
 #include "ldvrig/rig/bench/belt.hpp"
+#include "ldvrig/rig/bench/bench_lock.hpp"
 #include "ldvrig/rig/bench/heartbeat.hpp"
 #include "ldvrig/rig/bench/stage.hpp"
 #include "ldvrig/rig/bench/station_config.hpp"
 
 namespace ldvrig::rig {
 
+enum class SessionMode { kControl, kReadOnly };
+
 class BenchSession {
  public:
-  explicit BenchSession(const StationConfig& config);
-  // Leaving by an exception runs safe_stop() first.
+  // kControl throws BenchBusy, before any link is opened, while another session controls the bench.
+  explicit BenchSession(const StationConfig& config, SessionMode mode = SessionMode::kControl);
+  // Leaving a controlling session by an exception runs safe_stop() first.
   ~BenchSession();
 
   Stage& stage() { return stage_; }
@@ -25,10 +34,12 @@ class BenchSession {
 
   // Belt stop, then both axes stop, then waits (up to 10 s each, through SIGINT) until the belt
   // and both axes read still; each step tried even if another failed. Returns the errors it met
-  // (empty when all went through).
+  // (empty when all went through). A read-only session stops nothing: the bench is not its own.
   std::vector<std::string> safe_stop();
 
  private:
+  SessionMode mode_;
+  std::unique_ptr<BenchLock> lock_;  // first: taken before any link opens
   StationConfig config_;
   RegisterMap stage_map_, belt_map_;
   ModbusLink stage_link_, belt_link_;

@@ -43,6 +43,12 @@ class ModbusError : public std::runtime_error {
   int exception_code_;
 };
 
+// A write on the link of a command that only reads; nothing was sent.
+class ReadOnlyLink : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
 class ModbusLink {
  public:
   explicit ModbusLink(LinkConfig config);
@@ -52,7 +58,10 @@ class ModbusLink {
 
   // Holding registers at PDU addresses (function 03 and 16).
   std::vector<std::uint16_t> read(int address, int count);
-  void write(int address, std::span<const std::uint16_t> words);
+  void write(int address, std::span<const std::uint16_t> words);  // throws ReadOnlyLink where writes are refused
+
+  // From now on every write throws ReadOnlyLink: the link of a command that only reads.
+  void refuse_writes() { writes_refused_ = true; }
 
   const LinkConfig& config() const { return config_; }
   // "sim-stage (tcp 127.0.0.1:1502, unit 1)"
@@ -67,6 +76,7 @@ class ModbusLink {
   LinkConfig config_;
   std::mutex mutex_;  // libmodbus contexts are not thread-safe
   modbus_t* ctx_ = nullptr;
+  bool writes_refused_ = false;
 };
 
 }  // namespace ldvrig::rig

@@ -19,13 +19,23 @@ class LimitError : public std::runtime_error {
 struct AxisLimits {
   double min_rad = -0.35, max_rad = 0.35;
   double max_speed_rad_s = 0.35, max_accel_rad_s2 = 1.0;
-  std::string source = "default limits";  // where they came from, for the error message
+  // Where they came from, for the error message: "station.toml: limits.axis_max_speed_deg_s".
+  std::string source = "default limits";
+  std::string range_key = "limits.tilt_deg", speed_key = "limits.axis_max_speed_deg_s",
+              accel_key = "limits.axis_max_acceleration_deg_s2";
+};
+
+// A move on an axis that its device reports not homed: refused before the move is sent.
+class NotHomed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 enum class StageAxis { kTilt, kRotation };
 const char* axis_name(StageAxis a);
 
-// Throws LimitError if a move would leave the soft limits; needs no device, sends nothing.
+// Throws LimitError if a move would leave the soft limits, or its speed or acceleration is not above
+// zero (a move at no speed never ends) or not a number; needs no device, sends nothing.
 void check_axis_move(const AxisLimits& limits, StageAxis a, double position_rad, double speed_rad_s, double accel_rad_s2);
 
 struct AxisStatus {
@@ -44,7 +54,8 @@ class Stage {
   double encoder(StageAxis a);  // the encoder position alone, one request
   void enable(StageAxis a);
   void home(StageAxis a);
-  // Absolute move; throws LimitError (before sending anything) outside the soft limits.
+  // Absolute move; throws LimitError (before sending anything) outside the soft limits, and
+  // NotHomed (after one status read, before any command) if the axis is not homed.
   void move_to(StageAxis a, double position_rad, double speed_rad_s, double accel_rad_s2);
   void stop(StageAxis a);
   void reset_fault(StageAxis a);

@@ -22,6 +22,7 @@ struct StationConfig {
   DeviceConfig stage, belt;
   AxisLimits tilt, rotation;
   BeltLimits belt_limits;
+  std::filesystem::path lock_dir;  // [station] lock_dir, for BenchLock; empty: default_lock_dir()
 
   static StationConfig load(const std::filesystem::path& file);
 };
