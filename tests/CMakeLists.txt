@@ -25,6 +25,10 @@ target_link_libraries(rig_tests PRIVATE ldvrig_bench ldvrig_fixtures GTest::gmoc
 target_compile_definitions(rig_tests PRIVATE LDVRIG_MAPS_DIR="${CMAKE_SOURCE_DIR}/fixtures/maps")
 gtest_discover_tests(rig_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+add_executable(records_tests rig/records_test.cpp)
+target_link_libraries(records_tests PRIVATE ldvrig_records ldvrig_rig_files GTest::gmock GTest::gtest_main)
+gtest_discover_tests(records_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
 add_executable(cli_tests rig/cli_test.cpp rig/procedure_test.cpp)
 target_link_libraries(cli_tests PRIVATE ldvrig_procedures ldvrig_fixtures GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans")

@@ -6,9 +6,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <string>
+#include <string_view>
 
 #include "commands.hpp"
 #include "ldvrig/rig/bench/interrupt.hpp"
+#include "ldvrig/rig/files/utf8.hpp"
 #include "ldvrig/version.hpp"
 
 namespace {
@@ -37,7 +40,22 @@ void run_under_umockdev_if_emulating_usb(int argc, char** argv) {
 
 }  // namespace
 
+// Every argument reaches a record (the command line, the operator, the serial): one that is not
+// UTF-8 is refused here, naming its option, before any work or any row in a database.
+void refuse_arguments_that_are_not_utf8(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (ldvrig::rig::is_valid_utf8(arg)) continue;
+    std::string option = arg.starts_with("--") ? std::string(arg.substr(0, arg.find('='))) : "";
+    if (option.empty() && i > 1 && std::string_view(argv[i - 1]).starts_with("-")) option = argv[i - 1];
+    std::fprintf(stderr, "ldvrig: error: %s is not valid UTF-8 text (argument %d); give it in UTF-8\n",
+                 option.empty() ? "an argument" : option.c_str(), i);
+    std::exit(2);
+  }
+}
+
 int main(int argc, char** argv) {
+  refuse_arguments_that_are_not_utf8(argc, argv);
   run_under_umockdev_if_emulating_usb(argc, argv);
   ldvrig::app::GlobalOptions global;
   for (int i = 0; i < argc; ++i) global.command_line += (i ? " " : "") + std::string(argv[i]);

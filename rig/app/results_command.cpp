@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "commands.hpp"
+#include "ldvrig/rig/records/record_check.hpp"
 #include "ldvrig/rig/records/result_store.hpp"
 
 namespace ldvrig::app {
@@ -34,6 +35,10 @@ nlohmann::json run_json(const rig::RunSummary& r) {
           {"outcome", r.outcome.empty() ? "(running or interrupted)" : r.outcome}, {"record", r.info.record_path}};
 }
 
+// A database written by an older ldvrig may hold text that is not UTF-8: shown with U+FFFD rather
+// than failing the whole listing.
+std::string as_text(const nlohmann::json& j) { return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace); }
+
 std::unique_ptr<rig::ResultStore> open_existing(const std::filesystem::path& db) {
   if (!std::filesystem::exists(db)) throw std::runtime_error(db.string() + ": no results database (a fat or checkout run makes one; --db names another)");
   return rig::open_sqlite_store(db);
@@ -49,7 +54,7 @@ std::string csv_field(const std::string& s) {
 }  // namespace
 
 void add_results_command(CLI::App& app, const GlobalOptions&) {
-  CLI::App* results = app.add_subcommand("results", "The results database: list runs, show one, export measurements");
+  CLI::App* results = app.add_subcommand("results", "The results database: list runs, show one, export measurements, verify a record against its captures");
   results->require_subcommand(1);
 
   auto la = std::make_shared<ResultsArgs>();
@@ -62,7 +67,7 @@ void add_results_command(CLI::App& app, const GlobalOptions&) {
     if (la->json) {
       nlohmann::json j = nlohmann::json::array();
       for (const auto& r : runs) j.push_back(run_json(r));
-      fmt::print("{}\n", j.dump(2));
+      fmt::print("{}\n", as_text(j));
       return;
     }
     fmt::print("{:<44} {:<9} {:<14} {:<12} {:<21} {}\n", "run", "kind", "DUT", "station", "started", "outcome");
@@ -94,7 +99,7 @@ void add_results_command(CLI::App& app, const GlobalOptions&) {
       j["phases"].push_back({{"name", p.name}, {"outcome", to_string(p.outcome)}, {"error", p.error}, {"measurements", ms}});
     }
     if (sa->json) {
-      fmt::print("{}\n", j.dump(2));
+      fmt::print("{}\n", as_text(j));
       return;
     }
     fmt::print("{} {} of {} at {}: {}\n", run->info.kind, run->info.id, run->info.dut_serial, run->info.station_id, j["outcome"].get<std::string>());
@@ -105,6 +110,43 @@ void add_results_command(CLI::App& app, const GlobalOptions&) {
         fmt::print("      {:<30} {:>12} {:<6} {}\n", m["name"].get<std::string>(), m["value"].dump(), m["unit"].get<std::string>(),
                    m["outcome"].get<std::string>());
     }
+  });
+
+  auto va = std::make_shared<ResultsArgs>();
+  auto record = std::make_shared<std::optional<std::filesystem::path>>();
+  CLI::App* verify = results->add_subcommand(
+      "verify", "Check a run's record against its captures: every capture it lists must still have the size and the\n"
+                "SHA-256 the record gives. Exit 0 when all match, 1 naming each that does not, 2 when the record\n"
+                "cannot be read. Give the run (its record is found in the database) or --record FILE.");
+  auto* run_opt = verify->add_option("run", va->run_id, "Run id (from results list)");
+  auto* record_opt = verify->add_option("--record", *record, "A record.json, wherever it is now")->check(CLI::ExistingFile);
+  run_opt->excludes(record_opt);
+  verify->add_option("--db", va->db, "Results database (SQLite)")->capture_default_str();
+  verify->add_flag("--json", va->json, "Print JSON");
+  verify->callback([va, record] {
+    std::filesystem::path file;
+    if (*record) {
+      file = **record;
+    } else if (!va->run_id.empty()) {
+      const auto store = open_existing(va->db);
+      for (const auto& r : store->runs({}))
+        if (r.info.id == va->run_id) file = r.info.record_path;
+      if (file.empty()) throw std::runtime_error(va->db.string() + ": no run '" + va->run_id + "'");
+    } else {
+      throw std::invalid_argument("say which record: a run id or --record FILE");
+    }
+    const std::vector<rig::CaptureCheck> checks = rig::check_record_captures(file);
+    std::size_t bad = 0;
+    nlohmann::json j = nlohmann::json::array();
+    for (const rig::CaptureCheck& c : checks) {
+      bad += c.matches ? 0 : 1;
+      j.push_back({{"file", c.file}, {"bytes", c.recorded_bytes}, {"sha256", c.recorded_sha256}, {"matches", c.matches},
+                   {"problem", c.problem}});
+      if (!va->json) fmt::print("{:<6} {}{}\n", c.matches ? "ok" : "DIFFER", c.file, c.matches ? "" : ": " + c.problem);
+    }
+    if (va->json) fmt::print("{}\n", nlohmann::json{{"record", file.string()}, {"captures", j}, {"all_match", bad == 0}}.dump(2));
+    else fmt::print("{}: {} of {} captures match the record\n", file.string(), checks.size() - bad, checks.size());
+    if (bad > 0) throw ProcedureOutcome{1};
   });
 
   auto ea = std::make_shared<ResultsArgs>();
@@ -133,7 +175,7 @@ void add_results_command(CLI::App& app, const GlobalOptions&) {
         }
       }
     }
-    if (ea->format == "json") text = j.dump(2) + "\n";
+    if (ea->format == "json") text = as_text(j) + "\n";
     if (!ea->out) {
       fmt::print("{}", text);
       return;

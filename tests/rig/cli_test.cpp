@@ -427,6 +427,19 @@ TEST_F(Cli, AnUnplugMidCaptureExitsWithCode2AndKeepsTheFrames) {
   EXPECT_LT(lines, 5000);
 }
 
+// Text that is not UTF-8 would reach the record and the database: refused at the command line,
+// naming the option, before any work and before any row.
+TEST_F(Cli, AnOperatorThatIsNotUtf8IsRefusedNamingTheOption) {
+  const auto db = scratch_.path() / "r.db";
+  Result r = run_ldvrig("fat --sim --operator $(printf '\\377tester') --out x --db " + db.string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--operator is not valid UTF-8 text"));
+  EXPECT_FALSE(std::filesystem::exists(db));
+  r = run_ldvrig("fat --sim --operator=$(printf 'a\\300\\257') --out x --db " + db.string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--operator is not valid UTF-8 text"));
+}
+
 TEST_F(Cli, NoLdvOnTheBusIsAClearError) {
   const Result r = run_ldvrig("ldv info --serial LDV-0042", scratch_.path());
   EXPECT_EQ(r.exit_code, 2);

@@ -125,6 +125,26 @@ TEST_F(Procedures, AGoodDutPassesAndItsRecordDatabaseReportAndCheckoutsHold) {
     EXPECT_EQ(measurement(r, "checkout_delta_dtheta1_deg")["outcome"], "FAIL");
     EXPECT_NEAR(measurement(r, "checkout_delta_dtheta1_deg")["value"].get<double>(), 0.2, 0.01);
   }
+  {
+    SCOPED_TRACE("the record's captures: sized and hashed whole, and verified");
+    const nlohmann::json r = record();
+    for (const auto& c : r["captures"]) {
+      const auto file = fat_dir / c["file"].get<std::string>();
+      EXPECT_EQ(std::filesystem::file_size(file), c["bytes"].get<std::uint64_t>()) << file;
+    }
+    Result v = run_ldvrig("results verify " + r["id"].get<std::string>() + " --db " + db().string(), scratch_.path());
+    EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+    EXPECT_THAT(v.out, HasSubstr("2 of 2 captures match the record"));
+    // One byte changed in a capture (same size): verify fails naming it.
+    const auto frames = fat_dir / r["captures"][0]["file"].get<std::string>();
+    std::string bytes = slurp(frames);
+    bytes[bytes.size() / 2] = bytes[bytes.size() / 2] == '1' ? '2' : '1';
+    std::ofstream(frames, std::ios::binary) << bytes;
+    v = run_ldvrig("results verify --record " + (fat_dir / "record.json").string(), scratch_.path());
+    EXPECT_EQ(v.exit_code, 1) << v.out << v.err;
+    EXPECT_THAT(v.out, HasSubstr("DIFFER " + r["captures"][0]["file"].get<std::string>() + ": its SHA-256 is "));
+    EXPECT_THAT(v.out, HasSubstr("1 of 2 captures match the record"));
+  }
 }
 
 TEST_F(Procedures, ADutBeyondItsDthetaLimitFailsAndTheMeasurementIsNamed) {

@@ -52,11 +52,30 @@ BenchAcquisition::BenchAcquisition(BenchSession& bench, fw::LdvDevice& ldv, std:
 }
 
 BenchAcquisition::~BenchAcquisition() {
+  if (!stream_) return;  // closed
   try {
     ldv_.stop_stream();
   } catch (const std::exception&) {
     // The LDV is gone; the stream's error has been reported already.
   }
+}
+
+void BenchAcquisition::close_captures() {
+  if (!stream_) return;
+  try {
+    ldv_.stop_stream();
+  } catch (const std::exception&) {
+    // The LDV is gone: what came before is all there is.
+  }
+  drain(-1, nullptr);
+  stream_.reset();
+  const auto close = [](std::unique_ptr<std::FILE, int (*)(std::FILE*)>& f, const std::filesystem::path& file) {
+    std::FILE* raw = f.release();
+    const bool failed = std::ferror(raw) != 0;
+    if (std::fclose(raw) != 0 || failed) throw std::runtime_error(file.string() + ": write failed (disk full?)");
+  };
+  close(frames_out_, frames_file());
+  close(encoders_out_, encoders_file());
 }
 
 void BenchAcquisition::set_time_limit(double seconds) {

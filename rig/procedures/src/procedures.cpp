@@ -67,6 +67,12 @@ ProcedureResult conclude(ProcedureSetup& s, TestRun& run, BenchAcquisition& acq,
     for (const std::string& e : s.bench.safe_stop()) r.why += "; emergency stop: " + e;
   }
   run.note_bench_at_end(s.bench);
+  try {
+    acq.close_captures();
+  } catch (const std::exception& e) {
+    if (!ended_by) ended_by = TestOutcome::kError;
+    r.why += std::string(r.why.empty() ? "" : "; ") + e.what();
+  }
   run.add_capture(acq.frames_file(), "every LDV frame of the run, with the pose it belongs to (-1 between poses)");
   run.add_capture(acq.encoders_file(), "every encoder sample of the run");
   r.outcome = run.finish(ended_by, r.why);

@@ -6,6 +6,7 @@
 
 #include "ldvrig/rig/files/json_file.hpp"
 #include "ldvrig/rig/files/sha256_file.hpp"
+#include "ldvrig/rig/records/run_id.hpp"
 
 namespace ldvrig::rig {
 
@@ -20,12 +21,12 @@ nlohmann::json measurement_json(const Measurement& m) {
 
 }  // namespace
 
-std::string utc_now(bool compact) {
+std::string utc_now() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[32];
-  std::strftime(buf, sizeof buf, compact ? "%Y%m%dT%H%M%SZ" : "%Y-%m-%dT%H:%M:%SZ", &tm);
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
 
@@ -42,7 +43,7 @@ TestRun::TestRun(std::string kind, Traceability trace, const TestLimits& limits,
   info_.station_id = trace.station_id;
   info_.operator_name = trace.operator_name;
   info_.started = utc_now();
-  info_.id = kind + "-" + trace.dut_serial + "-" + utc_now(true);
+  info_.id = new_run_id(kind, trace.dut_serial);
   info_.software = software_json().dump();
   info_.record_path = std::filesystem::absolute(record_path()).string();
   record_ = {{"format", "ldvrig-test-record"},

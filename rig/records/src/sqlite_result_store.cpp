@@ -3,8 +3,14 @@
 #include <sqlite3.h>
 
 #include <array>
+#include <chrono>
+#include <cstdint>
+#include <random>
 #include <stdexcept>
+#include <string>
+#include <thread>
 
+#include "ldvrig/rig/files/utf8.hpp"
 #include "ldvrig/rig/records/result_store.hpp"
 
 namespace ldvrig::rig {
@@ -80,6 +86,8 @@ class Statement {
   std::string where_;
 };
 
+constexpr int kBusyTimeoutMs = 5000;  // how long a writer waits on a busy database
+
 class SqliteResultStore : public ResultStore {
  public:
   explicit SqliteResultStore(const std::filesystem::path& file) : where_(file.string()) {
@@ -88,13 +96,19 @@ class SqliteResultStore : public ResultStore {
       sqlite3_close(db_);
       throw std::runtime_error(where_ + ": cannot open the results database: " + why);
     }
-    sqlite3_busy_timeout(db_, 5000);
-    exec("PRAGMA journal_mode=WAL; PRAGMA foreign_keys=ON;");
+    sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+    enable_wal();
+    exec("PRAGMA foreign_keys=ON;");
     migrate();
   }
   ~SqliteResultStore() override { sqlite3_close(db_); }
 
   void begin_run(const RunInfo& r) override {
+    // No row that the store's own readers could not read: every text is UTF-8.
+    for (const auto& [field, text] : {std::pair<const char*, const std::string&>{"id", r.id}, {"kind", r.kind},
+                                      {"DUT serial", r.dut_serial}, {"station id", r.station_id},
+                                      {"operator", r.operator_name}, {"record path", r.record_path}})
+      if (!is_valid_utf8(text)) throw std::invalid_argument(where_ + ": the run's " + std::string(field) + " is not valid UTF-8");
     Statement s(db_,
                 "INSERT INTO runs (id, kind, dut_serial, station_id, operator, started, software, record_path)"
                 " VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
@@ -177,23 +191,55 @@ class SqliteResultStore : public ResultStore {
     }
   }
 
-  void migrate() {
+  // Switching a fresh database to WAL needs it alone for a moment, and SQLite answers BUSY at once
+  // rather than through the busy handler: stations opening one fresh database together retry here,
+  // each after a short random pause, until the busy timeout.
+  void enable_wal() {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyTimeoutMs);
+    std::minstd_rand jitter(static_cast<unsigned>(reinterpret_cast<std::uintptr_t>(this)));
+    for (;;) {
+      sqlite3_stmt* st = nullptr;
+      int rc = sqlite3_prepare_v2(db_, "PRAGMA journal_mode=WAL", -1, &st, nullptr);
+      std::string mode;
+      if (rc == SQLITE_OK) {
+        rc = sqlite3_step(st);
+        if (rc == SQLITE_ROW) mode = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+      }
+      sqlite3_finalize(st);
+      if (rc == SQLITE_ROW) {
+        if (mode != "wal") throw std::runtime_error(where_ + ": the results database cannot use WAL (journal mode " + mode + ")");
+        return;
+      }
+      if ((rc & 0xFF) != SQLITE_BUSY || std::chrono::steady_clock::now() > deadline)
+        throw std::runtime_error(where_ + ": cannot open the results database: " + sqlite3_errmsg(db_));
+      std::this_thread::sleep_for(std::chrono::milliseconds(2 + jitter() % 20));
+    }
+  }
+
+  std::size_t schema_version() {
     Statement v(db_, "PRAGMA user_version", where_);
     v.step();
     const auto version = static_cast<std::size_t>(v.real(0).value_or(0.0));
     if (version > kMigrations.size())
       throw std::runtime_error(where_ + ": the results database has schema version " + std::to_string(version) +
                                ", newer than this ldvrig's " + std::to_string(kMigrations.size()) + ": update ldvrig");
-    for (std::size_t i = version; i < kMigrations.size(); ++i) {
-      exec("BEGIN IMMEDIATE");
-      try {
+    return version;
+  }
+
+  // The version is read again and raised under the write lock, so that stations opening one fresh
+  // database at once migrate it once; a current database is only read.
+  void migrate() {
+    if (schema_version() == kMigrations.size()) return;
+    exec("BEGIN IMMEDIATE");
+    try {
+      for (std::size_t i = schema_version(); i < kMigrations.size(); ++i) {
         exec(kMigrations[i]);
         exec(("PRAGMA user_version = " + std::to_string(i + 1)).c_str());
-        exec("COMMIT");
-      } catch (...) {
-        exec("ROLLBACK");
-        throw;
       }
+      exec("COMMIT");
+    } catch (...) {
+      exec("ROLLBACK");
+      throw;
     }
   }
 

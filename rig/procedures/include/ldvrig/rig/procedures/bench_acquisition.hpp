@@ -46,6 +46,11 @@ class BenchAcquisition {
   BenchAcquisition(BenchSession& bench, firmware_iface::LdvDevice& ldv, std::uint32_t rate_hz, const std::filesystem::path& capture_dir);
   ~BenchAcquisition();  // stops the LDV stream
 
+  // Ends the captures: stops the LDV, writes the frames still waiting, and closes both files with
+  // every write checked (throws naming the file if one failed), so that what a record then sizes
+  // and hashes is the whole file. Nothing is captured after it.
+  void close_captures();
+
   // From now on every step checks the time limit and throws ProcedureTimeout past it.
   void set_time_limit(double seconds);
 

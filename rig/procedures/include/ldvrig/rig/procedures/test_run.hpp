@@ -71,7 +71,7 @@ class TestRun {
   std::vector<Measurement> measurements_;
 };
 
-// UTC now as ISO 8601 ("2026-12-13T04:15:02Z"); compact for file and run names ("20261213T041502Z").
-std::string utc_now(bool compact = false);
+// UTC now as ISO 8601 ("2026-12-13T04:15:02Z").
+std::string utc_now();
 
 }  // namespace ldvrig::rig

@@ -14,7 +14,7 @@
 namespace ldvrig::rig {
 
 struct RunInfo {
-  std::string id;  // "fat-LDV-SIM-0001-20261213T041502Z"
+  std::string id;  // "fat-LDV-SIM-0001-0193c1f2-7b3a-7c41-9d2e-5f6a7b8c9d0e" (new_run_id)
   std::string kind, dut_serial, station_id, operator_name, started, software, record_path;
 };
 

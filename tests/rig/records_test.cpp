@@ -1,0 +1,112 @@
+// The records: run ids, the results store under concurrent stations, and text that must be UTF-8.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include "ldvrig/rig/files/utf8.hpp"
+#include "ldvrig/rig/records/result_store.hpp"
+#include "ldvrig/rig/records/run_id.hpp"
+
+using namespace ldvrig::rig;
+using ::testing::HasSubstr;
+
+TEST(RunId, UniqueWithinAMillisecondAndShapedAsAUuidV7) {
+  std::set<std::string> ids;
+  for (int i = 0; i < 10000; ++i) ids.insert(new_run_id("fat", "LDV-SIM-0001"));
+  EXPECT_EQ(ids.size(), 10000u);
+  const std::string id = new_run_id("fat", "LDV-SIM-0001");
+  ASSERT_EQ(id.rfind("fat-LDV-SIM-0001-", 0), 0u) << id;
+  const std::string uuid = id.substr(std::string("fat-LDV-SIM-0001-").size());
+  ASSERT_EQ(uuid.size(), 36u);
+  EXPECT_EQ(uuid[14], '7');                                      // version 7
+  EXPECT_NE(std::string("89ab").find(uuid[19]), std::string::npos);  // variant 10
+  EXPECT_LT(new_uuid_v7().substr(0, 13), new_uuid_v7().substr(0, 8) + "-ffff");  // time first: ids sort by time
+}
+
+namespace {
+
+RunInfo a_run(const std::string& id) {
+  RunInfo r;
+  r.id = id;
+  r.kind = "fat";
+  r.dut_serial = "LDV-SIM-0001";
+  r.station_id = "station";
+  r.operator_name = "tester";
+  r.started = "2026-12-15T00:00:00Z";
+  return r;
+}
+
+}  // namespace
+
+// Eight stations (processes) open one fresh database at the same moment and each writes a whole run:
+// every run lands, none waits past the busy timeout, and the schema is migrated once.
+TEST(SqliteResultStore, EightStationsAtOnceOnAFreshDatabaseAllLand) {
+  for (int trial = 0; trial < 5; ++trial) {
+    const std::filesystem::path db =
+        std::filesystem::temp_directory_path() / ("results-" + std::to_string(getpid()) + "-" + std::to_string(trial) + ".db");
+    std::filesystem::remove(db);
+    int go[2];
+    ASSERT_EQ(pipe(go), 0);
+    std::vector<pid_t> children;
+    for (int k = 0; k < 8; ++k) {
+      const pid_t pid = fork();
+      if (pid == 0) {
+        close(go[1]);
+        char c;
+        if (read(go[0], &c, 1) != 0) _exit(3);  // released all at once when the parent closes its end
+        try {
+          const auto store = open_sqlite_store(db);
+          const RunInfo r = a_run(new_run_id("fat", "LDV-SIM-0001"));
+          store->begin_run(r);
+          for (int p = 0; p < 3; ++p) store->add_phase(r.id, {"phase" + std::to_string(p), PhaseOutcome::kPass, r.started, r.started, "", {}});
+          store->end_run(r.id, TestOutcome::kPass, r.started);
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "station %d: %s\n", k, e.what());
+          _exit(1);
+        }
+        _exit(0);
+      }
+      children.push_back(pid);
+    }
+    close(go[0]);
+    close(go[1]);
+    for (const pid_t pid : children) {
+      int status = 0;
+      waitpid(pid, &status, 0);
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "trial " << trial;
+    }
+    const auto store = open_sqlite_store(db);
+    const auto runs = store->runs({});
+    EXPECT_EQ(runs.size(), 8u) << "trial " << trial;
+    for (const auto& r : runs) EXPECT_EQ(store->phases(r.info.id).size(), 3u);
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + suffix);
+  }
+}
+
+TEST(SqliteResultStore, RefusesARunWhoseTextIsNotUtf8) {
+  const std::filesystem::path db = std::filesystem::temp_directory_path() / ("results-utf8-" + std::to_string(getpid()) + ".db");
+  std::filesystem::remove(db);
+  {
+    const auto store = open_sqlite_store(db);
+    RunInfo r = a_run("fat-x");
+    r.operator_name = "\xff\xfe";
+    EXPECT_THAT([&] { store->begin_run(r); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("operator is not valid UTF-8")));
+    EXPECT_TRUE(store->runs({}).empty());  // no row that its readers could not read
+  }
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + suffix);
+}
+
+TEST(Utf8, WellFormedOnly) {
+  EXPECT_TRUE(is_valid_utf8("tester"));
+  EXPECT_TRUE(is_valid_utf8("Wáng Qí 王琦 \xF0\x9F\x98\x80"));
+  EXPECT_FALSE(is_valid_utf8("\xff"));
+  EXPECT_FALSE(is_valid_utf8("\xC0\xAF"));          // overlong '/'
+  EXPECT_FALSE(is_valid_utf8("\xED\xA0\x80"));      // a surrogate
+  EXPECT_FALSE(is_valid_utf8("\xF4\x90\x80\x80"));  // above U+10FFFF
+  EXPECT_FALSE(is_valid_utf8("ab\xE2\x82"));        // cut short
+}
