@@ -1,13 +1,13 @@
 // ldvrig calibrate: the DGPS-aided Kalman calibration of the 2D LDV over a drive.
 #include <fmt/format.h>
-#include <fmt/os.h>
 
 #include <numbers>
 
 #include "commands.hpp"
 #include "ldvrig/nav/ldv_calibration.hpp"
-#include "ldvrig/rig/nav_files/drive_metadata.hpp"
 #include "ldvrig/rig/files/json_file.hpp"
+#include "ldvrig/rig/files/whole_file.hpp"
+#include "ldvrig/rig/nav_files/drive_metadata.hpp"
 #include "ldvrig/rig/nav_files/nav_outputs.hpp"
 #include "progress_bar.hpp"
 
@@ -33,12 +33,13 @@ std::filesystem::path convergence_path_for(const std::filesystem::path& json) {
 }
 
 void write_convergence(const std::filesystem::path& csv, const std::vector<nav::CalibrationEpoch>& series) {
-  auto out = fmt::output_file(csv.string());
-  out.print("t,phi_mz_deg,dtheta1_deg,dtheta2_deg,sigma_phi_mz_deg,sigma_dtheta1_deg,sigma_dtheta2_deg,scale,nis,rows,accepted\n");
-  for (const nav::CalibrationEpoch& e : series)
-    out.print("{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.3e},{:.3f},{},{}\n", e.t, e.ldv.phi_mz / kDeg,
-              e.ldv.dtheta1 / kDeg, e.ldv.dtheta2 / kDeg, e.sigma_ldv.x() / kDeg, e.sigma_ldv.y() / kDeg,
-              e.sigma_ldv.z() / kDeg, e.ldv.scale, e.nis, e.rows, e.accepted ? 1 : 0);
+  rig::write_file_whole(csv, [&](std::FILE* out) {
+    fmt::print(out, "t,phi_mz_deg,dtheta1_deg,dtheta2_deg,sigma_phi_mz_deg,sigma_dtheta1_deg,sigma_dtheta2_deg,scale,nis,rows,accepted\n");
+    for (const nav::CalibrationEpoch& e : series)
+      fmt::print(out, "{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.3e},{:.3f},{},{}\n", e.t, e.ldv.phi_mz / kDeg,
+                 e.ldv.dtheta1 / kDeg, e.ldv.dtheta2 / kDeg, e.sigma_ldv.x() / kDeg, e.sigma_ldv.y() / kDeg,
+                 e.sigma_ldv.z() / kDeg, e.ldv.scale, e.nis, e.rows, e.accepted ? 1 : 0);
+  });
 }
 
 // A parameter whose sigma has not come down is not a calibration: say so, and say why.
@@ -76,7 +77,7 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   auto result = std::make_shared<nav::CalibrationResult>();
   rig::ProgressBar bar("calibrate", !global.quiet);
   const nav::NavRunResult nr = nav::run_navigation(a.drive, run, nav::ldv_calibration_navigator(a.drive, fo, result),
-                                                   [&](double f) { bar.update(f); });
+                                                   bar.reporter());
   bar.finish();
   nav::CalibrationResult& r = *result;
 

@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const ldvrig::rig::Aborted& e) {
-    std::fprintf(stderr, "ldvrig: aborted: %s; the belt and the stage were stopped\n", e.what());
+    std::fprintf(stderr, "ldvrig: aborted: %s; the bench, where one was in use, was brought to rest, and no output was left half-written\n", e.what());
     return 3;
   } catch (const ldvrig::app::ProcedureOutcome& o) {
     return o.exit_code;

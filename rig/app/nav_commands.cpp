@@ -47,7 +47,7 @@ nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem
   const rig::DriveInfo info = rig::read_drive_info(drive);
   rig::ProgressBar bar("ins", !global.quiet);
   const nav::NavRunResult r = nav::run_navigation(drive, run_options(info, static_s), nav::pure_ins_navigator(),
-                                                  [&](double f) { bar.update(f); });
+                                                  bar.reporter());
   bar.finish();
   nlohmann::json j = rig::nav_run_json(r, drive);
   j["command"] = "ins";
@@ -65,7 +65,7 @@ nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<st
   rig::ProgressBar bar("dr", !global.quiet);
   const nav::NavRunResult r = nav::run_navigation(drive, run_options(info, static_s),
                                                   nav::dead_reckoning_navigator(drive, params, &counters),
-                                                  [&](double f) { bar.update(f); });
+                                                  bar.reporter());
   bar.finish();
   nlohmann::json j = rig::nav_run_json(r, drive);
   j["command"] = "dr";

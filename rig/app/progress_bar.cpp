@@ -1,5 +1,7 @@
 #include "progress_bar.hpp"
 
+#include "ldvrig/rig/bench/interrupt.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -45,6 +47,13 @@ void ProgressBar::finish() {
   update(1.0, detail_);
   if (tty_) std::fputc('\n', stderr);
   finished_ = true;
+}
+
+std::function<void(double)> ProgressBar::reporter() {
+  return [this](double fraction) {
+    throw_if_interrupted();
+    update(fraction);
+  };
 }
 
 }  // namespace ldvrig::rig

@@ -1,12 +1,13 @@
 // ldvrig sim-drive: writes a simulated drive folder.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <numbers>
 
 #include "commands.hpp"
 #include "ldvrig/nav/drive_simulator.hpp"
-#include "ldvrig/rig/nav_files/drive_metadata.hpp"
 #include "ldvrig/rig/files/json_file.hpp"
+#include "ldvrig/rig/nav_files/drive_metadata.hpp"
 #include "progress_bar.hpp"
 
 namespace ldvrig::app {
@@ -82,15 +83,29 @@ nav::ScenarioConfig config_from(const Overrides& o) {
 
 }  // namespace
 
+// The drive is written under a temporary name beside OUT and takes OUT's place only when whole: an
+// interrupted or failed simulation leaves no folder that a reader could take for a drive.
 nlohmann::json run_sim_drive(const nav::ScenarioConfig& config, const std::filesystem::path& out,
                              const GlobalOptions& global) {
-  nav::DriveWriter writer(out);
-  rig::ProgressBar bar("sim-drive " + config.name, !global.quiet);
-  const nav::SimulationSummary summary = nav::simulate_drive(config, writer, [&](double f) { bar.update(f); });
-  writer.close();
-  bar.finish();
-  const nlohmann::json j = rig::simulated_drive_json(config, summary, global.command_line);
-  rig::write_json_file(out / "drive.json", j);
+  const std::string suffix = "-" + std::to_string(getpid());
+  const std::filesystem::path partial = out.string() + ".partial" + suffix, old = out.string() + ".old" + suffix;
+  std::filesystem::remove_all(partial);
+  nlohmann::json j;
+  try {
+    nav::DriveWriter writer(partial);
+    rig::ProgressBar bar("sim-drive " + config.name, !global.quiet);
+    const nav::SimulationSummary summary = nav::simulate_drive(config, writer, bar.reporter());
+    writer.close();
+    bar.finish();
+    j = rig::simulated_drive_json(config, summary, global.command_line);
+    rig::write_json_file(partial / "drive.json", j);
+  } catch (...) {
+    std::filesystem::remove_all(partial);
+    throw;
+  }
+  if (std::filesystem::exists(out)) std::filesystem::rename(out, old);
+  std::filesystem::rename(partial, out);
+  std::filesystem::remove_all(old);
   return j;
 }
 

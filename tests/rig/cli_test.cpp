@@ -440,6 +440,50 @@ TEST_F(Cli, AnOperatorThatIsNotUtf8IsRefusedNamingTheOption) {
   EXPECT_THAT(r.err, HasSubstr("--operator is not valid UTF-8 text"));
 }
 
+namespace {
+// Interrupts a background ldvrig mid-work, without a race against its end: frozen first, signalled,
+// then let go, so it meets the signal at its next progress report.
+void interrupt_mid_work(pid_t pid, int signal) {
+  kill(pid, SIGSTOP);
+  kill(pid, signal);
+  kill(pid, SIGCONT);
+}
+}  // namespace
+
+// SIGINT or SIGTERM ends the navigation commands with code 3, and leaves nothing that looks like a
+// result: no drive folder, no summary, no series, no temporary beside them.
+TEST_F(Cli, SignalsEndTheNavigationCommandsWithCode3AndNoOutput) {
+  const auto drive = scratch_.path() / "drive";
+  ASSERT_EQ(run_ldvrig("-q sim-drive --scenario paper --seed 1 --out " + drive.string(), scratch_.path()).exit_code, 0);
+  const auto started = [&](const std::filesystem::path& dir) {
+    return eventually([&] { return !slurp(dir / "bg-err.txt").empty(); }, std::chrono::seconds(60));  // its first progress line
+  };
+  const auto nothing_beside = [](const std::filesystem::path& dir, const std::string& stem) {
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().filename().string().rfind(stem, 0) == 0) return false;
+    return true;
+  };
+  struct Case {
+    std::string command, stem;
+    int signal;
+  };
+  for (const Case& c : {Case{"sim-drive --scenario paper --seed 2 --out ", "drive2", SIGINT},
+                        Case{"ins " + drive.string() + " --out ", "ins", SIGTERM},
+                        Case{"dr " + drive.string() + " --out ", "dr", SIGINT},
+                        Case{"calibrate " + drive.string() + " --out ", "calib", SIGTERM}}) {
+    SCOPED_TRACE(c.command);
+    const auto dir = scratch_.path() / ("run-" + c.stem);
+    std::filesystem::create_directories(dir);
+    const auto out = dir / (c.stem == "drive2" ? c.stem : c.stem + ".json");
+    Spawned p(c.command + out.string(), dir);
+    ASSERT_TRUE(started(dir)) << slurp(dir / "bg-err.txt");
+    interrupt_mid_work(p.pid, c.signal);
+    EXPECT_EQ(p.wait_exit(), 3) << slurp(dir / "bg-err.txt");
+    EXPECT_THAT(slurp(dir / "bg-err.txt"), HasSubstr("ldvrig: aborted: interrupted by SIG"));
+    EXPECT_TRUE(nothing_beside(dir, c.stem)) << "output left in " << dir;
+  }
+}
+
 TEST_F(Cli, NoLdvOnTheBusIsAClearError) {
   const Result r = run_ldvrig("ldv info --serial LDV-0042", scratch_.path());
   EXPECT_EQ(r.exit_code, 2);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "ldvrig/rig/files/whole_file.hpp"
 #include "ldvrig/version.hpp"
 
 namespace ldvrig::rig {
@@ -18,14 +19,8 @@ nlohmann::json read_json_file(const std::filesystem::path& path) {
 }
 
 void write_json_file(const std::filesystem::path& path, const nlohmann::json& j) {
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << '\n';
-    if (!out) throw std::runtime_error(tmp.string() + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+  const std::string text = j.dump(2) + "\n";  // before the file: a value that cannot be written leaves none
+  write_file_whole(path, [&](std::FILE* f) { std::fwrite(text.data(), 1, text.size(), f); });
 }
 
 namespace {

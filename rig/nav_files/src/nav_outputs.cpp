@@ -1,11 +1,11 @@
 #include "ldvrig/rig/nav_files/nav_outputs.hpp"
 
 #include <fmt/format.h>
-#include <fmt/os.h>
 
 #include <numbers>
 
 #include "ldvrig/rig/files/json_file.hpp"
+#include "ldvrig/rig/files/whole_file.hpp"
 
 namespace ldvrig::rig {
 
@@ -48,12 +48,13 @@ nlohmann::json nav_run_json(const nav::NavRunResult& r, const std::filesystem::p
 }
 
 void write_error_series(const std::filesystem::path& csv_path, const std::vector<nav::ErrorSeriesRow>& rows) {
-  auto out = fmt::output_file(csv_path.string());
-  out.print("t,east_dgps_m,north_dgps_m,up_dgps_m,horizontal_dgps_m,east_truth_m,north_truth_m,up_truth_m,horizontal_truth_m\n");
   const auto cells = [](const std::optional<nav::PositionError>& e) {
     return e ? fmt::format("{:.4f},{:.4f},{:.4f},{:.4f}", e->enu.x(), e->enu.y(), e->enu.z(), e->horizontal()) : std::string(",,,");
   };
-  for (const nav::ErrorSeriesRow& r : rows) out.print("{:.3f},{},{}\n", r.t, cells(r.dgps), cells(r.truth));
+  write_file_whole(csv_path, [&](std::FILE* out) {
+    fmt::print(out, "t,east_dgps_m,north_dgps_m,up_dgps_m,horizontal_dgps_m,east_truth_m,north_truth_m,up_truth_m,horizontal_truth_m\n");
+    for (const nav::ErrorSeriesRow& r : rows) fmt::print(out, "{:.3f},{},{}\n", r.t, cells(r.dgps), cells(r.truth));
+  });
 }
 
 }  // namespace ldvrig::rig
