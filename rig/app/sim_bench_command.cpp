@@ -3,11 +3,12 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "commands.hpp"
 #include "ldvrig/rig/bench/interrupt.hpp"
+#include "ldvrig/rig/files/whole_file.hpp"
 #include "simulated_bench.hpp"
 
 namespace ldvrig::app {
@@ -20,7 +21,7 @@ std::string where(const rig::LinkConfig& l) {
 }
 
 void write_station(const rig::StationConfig& s, const std::filesystem::path& file) {
-  std::ofstream out(file);
+  std::ostringstream out;
   out << "# Station of a running `ldvrig sim-bench`.\n[station]\nid = \"sim-bench\"\n";
   for (const auto& [name, d] : {std::pair{"stage", s.stage}, std::pair{"belt", s.belt}}) {
     const rig::LinkConfig& l = d.link;
@@ -34,11 +35,14 @@ void write_station(const rig::StationConfig& s, const std::filesystem::path& fil
                                "the line, for the station file");
       out << fmt::format("transport = \"rtu\"\nserial_port = \"{}\"\nbaud = {}\n", l.serial_port, l.baud);
     }
-    out << fmt::format("unit_id = {}\nmap = \"{}\"\n", l.unit_id, std::filesystem::absolute(d.map).string());
+    // Generous: the simulated devices share this machine with whatever else it runs (a CI job's
+    // other tests), and a late reply there is the host's load, not a fault of the bench.
+    out << fmt::format("unit_id = {}\nmap = \"{}\"\nresponse_timeout_s = 1.0\n", l.unit_id, std::filesystem::absolute(d.map).string());
   }
   out << "[limits]\ntilt_deg = [-20, 20]\nrotation_deg = [-45, 45]\naxis_max_speed_deg_s = 30\n"
          "axis_max_acceleration_deg_s2 = 100\nbelt_max_speed_mps = 3\n";
-  if (!out) throw std::runtime_error(file.string() + ": cannot write");
+  const std::string text = out.str();
+  rig::write_file_whole(file, [&](std::FILE* f) { std::fwrite(text.data(), 1, text.size(), f); });
 }
 
 }  // namespace

@@ -44,11 +44,12 @@ double Belt::encoder() {
 BeltStatus Belt::status() {
   const RegisterMap& m = device_.map();
   BeltStatus s;
-  const auto word = static_cast<unsigned>(device_.read("status"));
-  s.speed_mps = signed_speed(device_.read("speed_encoder"), word);
+  const std::vector<double> v = device_.read_snapshot({"status", "speed_encoder", "fault_code"});
+  const auto word = static_cast<unsigned>(v[0]);
+  s.speed_mps = signed_speed(v[1], word);
   s.running = device_.flag("status", word, "running");
   if (m.has_flag("status", "at_speed")) s.at_speed = device_.flag("status", word, "at_speed");
-  s.fault_code = static_cast<int>(device_.read("fault_code"));
+  s.fault_code = static_cast<int>(v[2]);
   s.fault = m.has_flag("status", "fault") ? device_.flag("status", word, "fault") : s.fault_code != 0;
   s.fault_text = m.fault_text("fault_code", s.fault_code);
   return s;

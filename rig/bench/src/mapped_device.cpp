@@ -1,5 +1,6 @@
 #include "ldvrig/rig/bench/mapped_device.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -13,6 +14,31 @@ namespace ldvrig::rig {
 double MappedDevice::read(const std::string& name) {
   const Quantity& q = map_.quantity(name);
   return decode(q, link_.read(q.address, q.words()).data());
+}
+
+std::vector<double> MappedDevice::read_snapshot(const std::vector<std::string>& names) {
+  std::vector<std::size_t> order(names.size());  // the quantities by address
+  std::vector<const Quantity*> qs;
+  for (const std::string& n : names) qs.push_back(&map_.quantity(n));
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return qs[a]->address < qs[b]->address; });
+  std::vector<double> out(names.size());
+  // Runs of quantities whose registers follow one another with no gap: one read each (at most 125
+  // registers, a read's limit).
+  for (std::size_t begin = 0; begin < order.size();) {
+    std::size_t end = begin + 1;
+    int last = qs[order[begin]]->address + qs[order[begin]]->words() - 1;
+    while (end < order.size() && qs[order[end]]->address == last + 1 &&
+           qs[order[end]]->address + qs[order[end]]->words() - qs[order[begin]]->address <= 125) {
+      last = qs[order[end]]->address + qs[order[end]]->words() - 1;
+      ++end;
+    }
+    const int first = qs[order[begin]]->address;
+    const std::vector<std::uint16_t> block = link_.read(first, last - first + 1);
+    for (std::size_t k = begin; k < end; ++k) out[order[k]] = decode(*qs[order[k]], block.data() + (qs[order[k]]->address - first));
+    begin = end;
+  }
+  return out;
 }
 
 void MappedDevice::write(const std::string& name, double value) {

@@ -2,7 +2,12 @@
 
 #include <modbus/modbus.h>
 
+#include <poll.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 
 namespace ldvrig::rig {
@@ -59,9 +64,30 @@ void ModbusLink::disconnect() {
   ctx_ = nullptr;
 }
 
+bool ModbusLink::drain_until_quiet() {
+  const double quiet_s = config_.line_quiet_s > 0.0 ? config_.line_quiet_s : config_.response_timeout_s;
+  const int quiet_ms = std::max(1, static_cast<int>(std::lround(quiet_s * 1e3)));
+  // Bounded: a line that never goes quiet (a babbling device, a loop) is an error, not a hang.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(std::max(2.0, 10.0 * quiet_s));
+  const int fd = modbus_get_socket(ctx_);
+  bool any = false;
+  for (;;) {
+    pollfd p{fd, POLLIN, 0};
+    if (poll(&p, 1, quiet_ms) <= 0) break;
+    std::uint8_t junk[256];
+    if (::read(fd, junk, sizeof junk) <= 0) break;
+    any = true;
+    if (std::chrono::steady_clock::now() > give_up)
+      throw ModbusError(describe() + ": the serial line never went quiet (something keeps sending)", 0);
+  }
+  modbus_flush(ctx_);
+  return any;
+}
+
 template <class Op>
 void ModbusLink::attempt(const std::string& what, Op&& op) {
   const std::lock_guard lock(mutex_);
+  const bool rtu = config_.transport == LinkConfig::Transport::kRtu;
   std::string last;
   for (int i = 0; i <= config_.retries; ++i) {
     try {
@@ -70,14 +96,26 @@ void ModbusLink::attempt(const std::string& what, Op&& op) {
       last = e.what();
       continue;
     }
-    if (op(ctx_) != -1) return;
+    if (rtu && in_doubt_) drain_until_quiet();
+    if (op(ctx_) != -1) {
+      if (rtu && in_doubt_ && drain_until_quiet()) {
+        last = "another reply followed the answer, which may have been a late one";
+        continue;
+      }
+      in_doubt_ = false;
+      return;
+    }
     const int err = errno;
     if (is_exception_reply(err))
       throw ModbusError(describe() + ": " + what + ": Modbus exception " + std::to_string(err - MODBUS_ENOBASE) + " (" +
                             modbus_strerror(err) + ")",
                         err - MODBUS_ENOBASE);
     last = modbus_strerror(err);
-    disconnect();  // a timeout may leave a late reply in the pipe: start clean
+    if (rtu) {
+      in_doubt_ = true;  // the line is drained before the next request
+    } else {
+      disconnect();  // a new connection: whatever was late stays with the old one
+    }
   }
   throw ModbusError(describe() + ": " + what + ": no reply after " + std::to_string(config_.retries + 1) +
                         " attempts (" + last + ")",

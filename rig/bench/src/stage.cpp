@@ -37,16 +37,18 @@ Stage::Stage(ModbusLink& link, const RegisterMap& map, AxisLimits tilt, AxisLimi
 AxisStatus Stage::status(StageAxis a) {
   const std::string n = axis_name(a);
   AxisStatus s;
-  s.position_rad = device_.read(n + "_position");
-  s.velocity_rad_s = device_.read(n + "_velocity");
-  const auto word = static_cast<unsigned>(device_.read(n + "_status"));
+  const std::vector<double> v =
+      device_.read_snapshot({n + "_position", n + "_velocity", n + "_status", n + "_fault_code"});
+  s.position_rad = v[0];
+  s.velocity_rad_s = v[1];
+  const auto word = static_cast<unsigned>(v[2]);
   const auto bit = [&](const char* b) { return device_.flag(n + "_status", word, b); };
   s.enabled = bit("enabled");
   s.homed = bit("homed");
   s.moving = bit("moving");
   s.in_position = bit("in_position");
   s.fault = bit("fault");
-  s.fault_code = static_cast<int>(device_.read(n + "_fault_code"));
+  s.fault_code = static_cast<int>(v[3]);
   s.fault_text = device_.map().fault_text(n + "_fault_code", s.fault_code);
   return s;
 }

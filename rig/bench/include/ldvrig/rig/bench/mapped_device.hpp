@@ -5,6 +5,7 @@
 #include <chrono>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "ldvrig/rig/bench/modbus_link.hpp"
 #include "ldvrig/rig/registers/register_map.hpp"
@@ -22,6 +23,10 @@ class MappedDevice {
   MappedDevice(ModbusLink& link, const RegisterMap& map) : link_(link), map_(map) {}
 
   double read(const std::string& quantity);
+  // Several quantities as one sample: every run of them that the map lays side by side with no gap
+  // (an axis's status, fault code and velocity) in one request, so that a status word and its fault
+  // code belong to one moment and one reply. The values come in the order of the names.
+  std::vector<double> read_snapshot(const std::vector<std::string>& quantities);
   void write(const std::string& quantity, double value);  // throws ConfigError if read-only
   // Writes a command flag's image to a control register, then clears it (devices act on the
   // edge); pulse_image writes several flags at once (a VFD's run with its direction).

@@ -4,6 +4,13 @@
 // hang for seconds, so it is off), and errors that name the device, the function, the registers
 // and the Modbus exception. Requests from several threads (the session's and its heartbeat's) are
 // serialized: one at a time on the wire, as a serial line needs anyway.
+//
+// RTU replies carry no transaction id: a reply that comes after its request timed out would be read
+// as the answer to the next request. So after a failed attempt a serial link is in doubt: before
+// the next request it waits until the line has been quiet (line_quiet_s, bounded) and flushes it,
+// and the next answer counts only if the line stays quiet after it too (else it may have been the
+// late one, and the request is made again). TCP has transaction ids; there a failed attempt
+// reconnects.
 #include <cstdint>
 #include <mutex>
 #include <span>
@@ -30,6 +37,9 @@ struct LinkConfig {
   double response_timeout_s = 0.2;
   double byte_timeout_s = 0.05;
   int retries = 2;  // further attempts after a timeout or a lost connection
+  // RTU: how long the line must stay silent before it is trusted again after a failed attempt
+  // (a late reply may still be on its way); 0 means the response timeout.
+  double line_quiet_s = 0.0;
 };
 
 class ModbusError : public std::runtime_error {
@@ -70,6 +80,7 @@ class ModbusLink {
  private:
   void connect();
   void disconnect();
+  bool drain_until_quiet();  // RTU: discards what arrives until the line is quiet; whether anything came
   template <class Op>
   void attempt(const std::string& what, Op&& op);
 
@@ -77,6 +88,7 @@ class ModbusLink {
   std::mutex mutex_;  // libmodbus contexts are not thread-safe
   modbus_t* ctx_ = nullptr;
   bool writes_refused_ = false;
+  bool in_doubt_ = false;  // RTU: a failed attempt since the last clean exchange
 };
 
 }  // namespace ldvrig::rig
