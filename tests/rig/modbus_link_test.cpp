@@ -78,6 +78,25 @@ TEST(ModbusLink, ExceptionRepliesNameDeviceFunctionRegistersAndCodeWithoutRetryi
   EXPECT_EQ(server.requests(), 1u);
 }
 
+// A busy device (exception 6) is asked again, further apart each time, and the work goes on; one
+// that stays busy is given up after the bounded back-off, naming the exception.
+TEST(ModbusLink, ABusyReplyIsAskedAgainWithABoundedBackOff) {
+  auto server = ModbusServer::tcp();
+  server->set(10, std::array<std::uint16_t, 1>{4242});
+  ModbusLink link(link_to(*server));
+  server->busy_next_replies(1);
+  const std::uint64_t before = server->requests();
+  EXPECT_EQ(link.read(10, 1)[0], 4242);
+  EXPECT_EQ(server->requests(), before + 2);
+  server->busy_next_replies(3);
+  EXPECT_EQ(link.read(10, 1)[0], 4242);
+  server->busy_next_replies(1000);
+  const std::uint64_t stubborn = server->requests();
+  EXPECT_THAT(error_of([&] { link.read(10, 1); }), HasSubstr("Modbus exception 6"));
+  EXPECT_EQ(server->requests(), stubborn + 6);  // the first ask and five more, 0.77 s apart in all
+  server->busy_next_replies(0);
+}
+
 TEST(ModbusLink, ReplyPastTheTimeoutIsRetriedThenReported) {
   const auto server_ptr = ModbusServer::tcp();
   ModbusServer& server = *server_ptr;

@@ -6,9 +6,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 namespace ldvrig::rig {
 
@@ -18,6 +20,9 @@ void set_timeout(modbus_t* ctx, double seconds, int (*setter)(modbus_t*, uint32_
   const double whole = std::floor(seconds);
   setter(ctx, static_cast<uint32_t>(whole), static_cast<uint32_t>(std::lround((seconds - whole) * 1e6)));
 }
+
+using namespace std::chrono_literals;
+constexpr std::array kBusyBackOff{20ms, 50ms, 100ms, 200ms, 400ms};  // 0.77 s in all
 
 bool is_exception_reply(int err) { return err > MODBUS_ENOBASE && err < MODBUS_ENOBASE + 12; }
 
@@ -89,6 +94,7 @@ void ModbusLink::attempt(const std::string& what, Op&& op) {
   const std::lock_guard lock(mutex_);
   const bool rtu = config_.transport == LinkConfig::Transport::kRtu;
   std::string last;
+  int busy_replies = 0;
   for (int i = 0; i <= config_.retries; ++i) {
     try {
       connect();
@@ -106,6 +112,13 @@ void ModbusLink::attempt(const std::string& what, Op&& op) {
       return;
     }
     const int err = errno;
+    // A busy device (exception 6) asks to be asked again: a few times, further apart each time
+    // (kBusyBackOff), before the work is given up; every other exception ends it at once.
+    if (err == MODBUS_ENOBASE + MODBUS_EXCEPTION_SLAVE_OR_SERVER_BUSY && busy_replies < static_cast<int>(kBusyBackOff.size())) {
+      std::this_thread::sleep_for(kBusyBackOff[static_cast<std::size_t>(busy_replies++)]);
+      --i;  // not a failed attempt: the device answered
+      continue;
+    }
     if (is_exception_reply(err))
       throw ModbusError(describe() + ": " + what + ": Modbus exception " + std::to_string(err - MODBUS_ENOBASE) + " (" +
                             modbus_strerror(err) + ")",

@@ -10,7 +10,8 @@
 // the next request it waits until the line has been quiet (line_quiet_s, bounded) and flushes it,
 // and the next answer counts only if the line stays quiet after it too (else it may have been the
 // late one, and the request is made again). TCP has transaction ids; there a failed attempt
-// reconnects.
+// reconnects. A busy reply (exception 6) is asked again after 20, 50, 100, 200 and 400 ms before
+// the work is given up; any other exception ends it at once.
 #include <cstdint>
 #include <mutex>
 #include <span>
