@@ -72,15 +72,32 @@ void print_belt(rig::Belt& belt, bool json) {
              s.at_speed.value_or(false) ? "at-speed " : "", s.fault ? fmt::format("FAULT ({})", s.fault_text) : "");
 }
 
-void home_both(rig::Stage& stage) {
+using seconds = std::chrono::duration<double>;
+
+void home_both(rig::BenchSession& s) {
+  const rig::BenchWaits& w = s.config().waits;
   for (rig::StageAxis x : {rig::StageAxis::kTilt, rig::StageAxis::kRotation}) {
-    stage.reset_fault(x);  // homing is how an operator recovers an axis after a fault
-    stage.enable(x);
-    stage.home(x);
+    s.stage().reset_fault(x);  // homing is how an operator recovers an axis after a fault
+    s.stage().enable(x);
+    s.stage().home(x);
   }
-  for (rig::StageAxis x : {rig::StageAxis::kTilt, rig::StageAxis::kRotation})
-    stage.wait_settled(x, 0.0, 0.001 * kDeg, 100ms, 30s);
+  s.stage().wait_both_settled(0.0, 0.0, w.settle_tolerance_deg * kDeg, seconds(w.settle_window_s), seconds(w.home_timeout_s));
 }
+
+void wait_belt(rig::BenchSession& s, double speed_mps) {
+  const rig::BenchWaits& w = s.config().waits;
+  s.belt().wait_at_speed(speed_mps, w.belt_band_mps, seconds(w.belt_window_s), seconds(w.belt_timeout_s));
+}
+
+// What "settled" means, for --help.
+constexpr const char* kSettledStage =
+    "Settled: both encoders stay within the tolerance (station [waits] settle_tolerance_deg, 0.001 deg by default) of\n"
+    "their targets for settle_window_s (0.2 s), both axes watched at once, sampled every poll_period_s (0.02 s); the\n"
+    "wait gives up after settle_timeout_s (60 s; homing: home_timeout_s, 30 s) and ends at once on a drive fault.";
+constexpr const char* kSettledBelt =
+    "At speed: the encoder stays within belt_band_mps (station [waits], 0.01 m/s by default) of the command for\n"
+    "belt_window_s (0.2 s), sampled every poll_period_s (0.02 s); the wait gives up after belt_timeout_s (60 s)\n"
+    "and ends at once on a drive fault.";
 
 }  // namespace
 
@@ -94,29 +111,33 @@ void add_stage_command(CLI::App& app, const GlobalOptions&) {
   status->callback([sa] { with_bench(*sa, rig::SessionMode::kReadOnly, [&](rig::BenchSession& s, bool) { print_stage(s.stage(), sa->json); }); });
 
   auto ha = std::make_shared<BenchArgs>();
-  CLI::App* home = stage->add_subcommand("home", "Enable and home both axes, and wait until they have settled at zero");
+  CLI::App* home = stage->add_subcommand(
+      "home", std::string("Enable and home both axes (resetting a fault), and wait until they have settled at zero.\n") + kSettledStage);
   add_bench_options(home, *ha);
   home->callback([ha] {
     with_bench(*ha, rig::SessionMode::kControl, [&](rig::BenchSession& s, bool) {
-      home_both(s.stage());
+      home_both(s);
       print_stage(s.stage(), ha->json);
     });
   });
 
   struct MoveArgs : BenchArgs {
-    double tilt_deg = 0.0, rot_deg = 0.0, speed_deg_s = 10.0, accel_deg_s2 = 50.0, tolerance_deg = 0.001;
+    double tilt_deg = 0.0, rot_deg = 0.0, speed_deg_s = 10.0, accel_deg_s2 = 50.0;
+    std::optional<double> tolerance_deg;
   };
   auto ma = std::make_shared<MoveArgs>();
   CLI::App* move = stage->add_subcommand(
-      "move", "Move both axes to absolute angles and wait until the encoders have settled; a target outside the\n"
-              "soft limits is refused (exit 2, limit named) before anything is sent. With --sim the fresh\n"
-              "simulated stage is enabled and homed first.");
+      "move", std::string("Move both axes to absolute angles and wait until the encoders have settled; a target outside\n"
+                          "the soft limits, or a speed or acceleration not above zero, is refused (exit 2, limit named)\n"
+                          "before anything is sent, and so is a move of an axis that is not homed. With --sim the fresh\n"
+                          "simulated stage is enabled and homed first.\n") + kSettledStage);
   add_bench_options(move, *ma);
   move->add_option("--tilt-deg", ma->tilt_deg, "Tilt target")->required();
   move->add_option("--rot-deg", ma->rot_deg, "Rotation target")->required();
   move->add_option("--speed-deg-s", ma->speed_deg_s, "Profile speed")->capture_default_str();
   move->add_option("--accel-deg-s2", ma->accel_deg_s2, "Profile acceleration")->capture_default_str();
-  move->add_option("--tolerance-deg", ma->tolerance_deg, "Settled when the encoder stays this close for 0.2 s")->capture_default_str();
+  move->add_option("--tolerance-deg", ma->tolerance_deg, "Settled when both encoders stay this close (default: the station's settle_tolerance_deg)")
+      ->check(CLI::PositiveNumber);
   move->callback([ma] {
     const std::pair<rig::StageAxis, double> goals[] = {{rig::StageAxis::kTilt, ma->tilt_deg * kDeg},
                                                        {rig::StageAxis::kRotation, ma->rot_deg * kDeg}};
@@ -124,9 +145,11 @@ void add_stage_command(CLI::App& app, const GlobalOptions&) {
     with_bench(
         *ma, rig::SessionMode::kControl,
         [&](rig::BenchSession& s, bool simulated) {
-          if (simulated) home_both(s.stage());
+          if (simulated) home_both(s);
           for (const auto& [axis, goal] : goals) s.stage().move_to(axis, goal, speed, accel);
-          for (const auto& [axis, goal] : goals) s.stage().wait_settled(axis, goal, ma->tolerance_deg * kDeg, 200ms, 60s);
+          const rig::BenchWaits& w = s.config().waits;
+          s.stage().wait_both_settled(goals[0].second, goals[1].second, ma->tolerance_deg.value_or(w.settle_tolerance_deg) * kDeg,
+                                      seconds(w.settle_window_s), seconds(w.settle_timeout_s));
           print_stage(s.stage(), ma->json);
         },
         [&](const rig::StationConfig& st) {  // both axes checked before either moves
@@ -145,8 +168,8 @@ void add_belt_command(CLI::App& app, const GlobalOptions&) {
   };
   auto ra = std::make_shared<RunArgs>();
   CLI::App* run = belt->add_subcommand(
-      "run", "Run the belt at a signed speed and wait until the encoder has settled there; above the soft limit\n"
-             "it is refused (exit 2, limit named) before anything is sent");
+      "run", std::string("Run the belt at a signed speed and wait until the encoder has settled there; above the soft\n"
+                         "limit it is refused (exit 2, limit named) before anything is sent.\n") + kSettledBelt);
   add_bench_options(run, *ra);
   run->add_option("--speed-mps", ra->speed_mps, "Surface speed, m/s (negative runs backwards)")->required();
   run->callback([ra] {
@@ -154,19 +177,19 @@ void add_belt_command(CLI::App& app, const GlobalOptions&) {
         *ra, rig::SessionMode::kControl,
         [&](rig::BenchSession& s, bool) {
           s.belt().run(ra->speed_mps);
-          s.belt().wait_at_speed(ra->speed_mps, 0.01, 200ms, 60s);
+          wait_belt(s, ra->speed_mps);
           print_belt(s.belt(), ra->json);
         },
         [&](const rig::StationConfig& st) { rig::check_belt_speed(st.belt_limits, ra->speed_mps); });
   });
 
   auto sa = std::make_shared<BenchArgs>();
-  CLI::App* stop = belt->add_subcommand("stop", "Stop the belt and wait until it is at rest");
+  CLI::App* stop = belt->add_subcommand("stop", std::string("Stop the belt and wait until it is at rest.\n") + kSettledBelt);
   add_bench_options(stop, *sa);
   stop->callback([sa] {
     with_bench(*sa, rig::SessionMode::kControl, [&](rig::BenchSession& s, bool) {
       s.belt().stop();
-      s.belt().wait_at_speed(0.0, 0.01, 200ms, 60s);
+      wait_belt(s, 0.0);
       print_belt(s.belt(), sa->json);
     });
   });

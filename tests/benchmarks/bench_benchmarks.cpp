@@ -1,5 +1,6 @@
 // Speed of the bench's Modbus side (docs/benchmarks.md): a status poll over TCP and over RTU,
-// sampling the truth of all three encoders together, and the settling of a 10 deg tilt move.
+// sampling the truth of all three encoders together, the request rate of a wait, and the settling
+// of a 10 deg tilt move.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -56,6 +57,30 @@ void BM_StatusPollRtu(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_StatusPollRtu)->Unit(benchmark::kMicrosecond)->Iterations(5000)->UseRealTime();
+
+// The requests a wait sends to a device per second, at the default poll period (20 ms): what a real
+// drive's Modbus stack has to answer while the bench waits for the belt to settle.
+void BM_RequestRateOfAWait(benchmark::State& state) {
+  fixtures::SimBelt sim(kMaps / "sim-belt.toml", fixtures::ModbusServer::tcp());
+  const rig::RegisterMap map = rig::RegisterMap::load(kMaps / "sim-belt.toml");
+  rig::LinkConfig c;
+  c.port = sim.server().port();
+  rig::ModbusLink link(c);
+  rig::Belt belt(link, map, rig::BeltLimits{3.0, "bench"});
+  belt.run(1.0);
+  belt.wait_at_speed(1.0, 0.01, 100ms, 5s);
+  double requests = 0.0, seconds = 0.0;
+  for (auto _ : state) {
+    const std::uint64_t before = sim.server().requests();
+    const auto t0 = std::chrono::steady_clock::now();
+    belt.wait_at_speed(1.0, 0.05, 1s, 5s);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    requests += static_cast<double>(sim.server().requests() - before);
+  }
+  state.counters["requests_per_s"] = requests / seconds;
+  belt.stop();
+}
+BENCHMARK(BM_RequestRateOfAWait)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 void BM_SampleThreeEncoders(benchmark::State& state) {
   fixtures::SimStage stage(kMaps / "sim-stage.toml", fixtures::ModbusServer::tcp());

@@ -86,3 +86,24 @@ TEST(Belt, ATripShowsAsAFaultAndTheBeltCoastsToRest) {
   EXPECT_EQ(s.fault_code, 1);
   EXPECT_FALSE(s.running);
 }
+
+// Waits are paced: at 50 ms between samples a 1 s wait sends at most about 21 samples' requests,
+// however fast the link answers (the bound holds on a slow machine too: it only gets fewer).
+TEST(Belt, AWaitPollsAtItsPeriodNotAsFastAsTheLinkAnswers) {
+  BeltBench b;
+  b.belt.run(1.0);
+  b.belt.wait_at_speed(1.0, 0.01, 100ms, 5s);
+  std::uint64_t before = b.sim.server().requests();
+  b.belt.status();
+  const std::uint64_t per_sample = b.sim.server().requests() - before;
+  ASSERT_GE(per_sample, 1u);
+  b.belt.set_poll_period(50ms);
+  before = b.sim.server().requests();
+  const auto t0 = std::chrono::steady_clock::now();
+  b.belt.wait_at_speed(1.0, 0.05, 1s, 5s);  // at speed already: a wait of the 1 s window
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::uint64_t sent = b.sim.server().requests() - before;
+  EXPECT_LE(sent, static_cast<std::uint64_t>((waited / 0.05 + 2.0) * static_cast<double>(per_sample))) << sent << " in " << waited << " s";
+  EXPECT_GE(sent, 2 * per_sample);
+  b.belt.stop();
+}

@@ -12,6 +12,7 @@ using namespace ldvrig::rig;
 using namespace std::chrono_literals;
 using ldvrig::fixtures::ModbusServer;
 using ldvrig::fixtures::SimStage;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 namespace {
@@ -96,4 +97,23 @@ TEST(Stage, SpeedAndAccelerationMustBeAboveZeroAndWithinTheirOwnLimits) {
   EXPECT_THAT([&] { b.stage.move_to(StageAxis::kTilt, 1 * kDeg, 10 * kDeg, 1e5 * kDeg); },
               ::testing::ThrowsMessage<LimitError>(HasSubstr("limits.axis_max_acceleration_deg_s2")));
   EXPECT_EQ(b.sim.server().requests(), before);
+}
+
+// Both axes watched in one wait: it ends when both have settled, and names both when they do not.
+TEST(Stage, BothAxesSettleInOneWait) {
+  Bench b;
+  for (StageAxis a : {StageAxis::kTilt, StageAxis::kRotation}) {
+    b.stage.enable(a);
+    b.stage.home(a);
+  }
+  b.stage.wait_both_settled(0.0, 0.0, 0.001 * kDeg, 50ms, 5s);
+  b.stage.move_to(StageAxis::kTilt, 5 * kDeg, 30 * kDeg, 100 * kDeg);
+  b.stage.move_to(StageAxis::kRotation, -8 * kDeg, 30 * kDeg, 100 * kDeg);
+  b.stage.wait_both_settled(5 * kDeg, -8 * kDeg, 0.001 * kDeg, 100ms, 5s);
+  EXPECT_NEAR(b.sim.true_position("tilt"), 5 * kDeg, 0.001 * kDeg);
+  EXPECT_NEAR(b.sim.true_position("rotation"), -8 * kDeg, 0.001 * kDeg);
+  // A target neither axis is going to: the error names both positions.
+  EXPECT_THAT([&] { b.stage.wait_both_settled(6 * kDeg, -8 * kDeg, 0.001 * kDeg, 100ms, 300ms); },
+              ::testing::ThrowsMessage<std::runtime_error>(
+                  AllOf(HasSubstr("did not settle at its targets"), HasSubstr("tilt 5.0"), HasSubstr("rotation -8.0"))));
 }

@@ -73,3 +73,26 @@ TEST(StationConfig, ErrorsNameTheFileAndTheKey) {
   EXPECT_THAT(load_error(d.path(), with(ok, "id = \"example-bench-01\"", "id = 3")), HasSubstr("station.id: must be a string"));
   EXPECT_THAT(load_error(d.path(), "[station\n"), HasSubstr(f + ":1:"));
 }
+
+// [waits]: the example's values are the documented defaults (BenchWaits), each key is read, and a
+// value out of its range is refused naming the key.
+TEST(StationConfig, WaitsAreReadWithTheirDefaultsAndRanges) {
+  ldvrig::test::TempDir d;
+  const std::string ok = example_text();
+  const auto p = d.path() / "station.toml";
+  std::ofstream(p) << ok;
+  const BenchWaits w = StationConfig::load(p).waits, defaults;
+  EXPECT_EQ(w.poll_period_s, defaults.poll_period_s);
+  EXPECT_EQ(w.home_timeout_s, defaults.home_timeout_s);
+  EXPECT_EQ(w.settle_timeout_s, defaults.settle_timeout_s);
+  EXPECT_EQ(w.settle_window_s, defaults.settle_window_s);
+  EXPECT_EQ(w.settle_tolerance_deg, defaults.settle_tolerance_deg);
+  EXPECT_EQ(w.belt_band_mps, defaults.belt_band_mps);
+  EXPECT_EQ(w.belt_window_s, defaults.belt_window_s);
+  EXPECT_EQ(w.belt_timeout_s, defaults.belt_timeout_s);
+  std::ofstream(p) << with(ok, "poll_period_s = 0.02", "poll_period_s = 0.05");
+  EXPECT_EQ(StationConfig::load(p).waits.poll_period_s, 0.05);
+  EXPECT_THAT(load_error(d.path(), with(ok, "poll_period_s = 0.02", "poll_period_s = 0")), HasSubstr("waits.poll_period_s: must be 0.001 .. 1"));
+  EXPECT_THAT(load_error(d.path(), with(ok, "settle_timeout_s = 60.0", "settle_timeout_s = nan")), HasSubstr("waits.settle_timeout_s: must be"));
+  EXPECT_THAT(load_error(d.path(), with(ok, "line_quiet_s = 0.2", "line_quiet_s = -1")), HasSubstr("belt.line_quiet_s: must be"));
+}

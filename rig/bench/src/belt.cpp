@@ -65,7 +65,7 @@ double Belt::encoder_unless_faulted() {
 std::chrono::duration<double> Belt::wait_at_speed(double speed, double tolerance, std::chrono::duration<double> window,
                                                   std::chrono::duration<double> timeout) {
   return wait_until_steady([&] { return encoder_unless_faulted(); }, speed, tolerance, window, timeout, "belt",
-                           [](double v) { return fmt::format("{:.4f} m/s", v); });
+                           [](double v) { return fmt::format("{:.4f} m/s", v); }, OnInterrupt::kAbort, poll_period_);
 }
 
 }  // namespace ldvrig::rig

@@ -16,6 +16,9 @@ BenchSession::BenchSession(const StationConfig& c, SessionMode mode)
       config_(c), stage_map_(RegisterMap::load(c.stage.map)), belt_map_(RegisterMap::load(c.belt.map)),
       stage_link_(c.stage.link), belt_link_(c.belt.link), stage_(stage_link_, stage_map_, c.tilt, c.rotation),
       belt_(belt_link_, belt_map_, c.belt_limits), uncaught_at_start_(std::uncaught_exceptions()) {
+  const std::chrono::duration<double> poll(c.waits.poll_period_s);
+  stage_.set_poll_period(poll);
+  belt_.set_poll_period(poll);
   if (mode_ == SessionMode::kReadOnly) {
     stage_link_.refuse_writes();
     belt_link_.refuse_writes();
@@ -47,7 +50,10 @@ std::vector<std::string> BenchSession::safe_stop() {
   using namespace std::chrono_literals;
   const auto show = [](double v) { return fmt::format("{:.4f}", v); };
   const auto at_rest = [&](const std::function<double()>& speed, double tolerance, const std::string& what) {
-    attempt([&] { wait_until_steady(speed, 0.0, tolerance, 100ms, 10s, what, show, OnInterrupt::kCarryOn); });
+    attempt([&] {
+      wait_until_steady(speed, 0.0, tolerance, 100ms, 10s, what, show, OnInterrupt::kCarryOn,
+                        std::chrono::duration<double>(config_.waits.poll_period_s));
+    });
   };
   at_rest([&] { return belt_.status().speed_mps; }, 0.005, "belt speed (m/s) after the stop");
   for (StageAxis a : {StageAxis::kTilt, StageAxis::kRotation})

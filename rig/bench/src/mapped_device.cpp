@@ -62,7 +62,8 @@ bool MappedDevice::flag(const std::string& status, unsigned word, const std::str
 std::chrono::duration<double> wait_until_steady(const std::function<double()>& sample, double target, double tolerance,
                                                 std::chrono::duration<double> window,
                                                 std::chrono::duration<double> timeout, const std::string& what,
-                                                const std::function<std::string(double)>& show, OnInterrupt on_interrupt) {
+                                                const std::function<std::string(double)>& show, OnInterrupt on_interrupt,
+                                                std::chrono::duration<double> poll_period) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   auto inside_since = clock::time_point::max();
@@ -79,7 +80,7 @@ std::chrono::duration<double> wait_until_steady(const std::function<double()>& s
     if (now - start > timeout)
       throw std::runtime_error(fmt::format("{} did not settle at {} within {:.1f} s: it reads {}", what, show(target),
                                            timeout.count(), show(value)));
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the polling period of the readback
+    std::this_thread::sleep_until(now + std::chrono::duration_cast<clock::duration>(poll_period));  // paced from the sample's start
   }
 }
 

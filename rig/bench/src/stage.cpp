@@ -90,7 +90,26 @@ std::chrono::duration<double> Stage::wait_settled(StageAxis a, double target, do
                                                   std::chrono::duration<double> window,
                                                   std::chrono::duration<double> timeout) {
   return wait_until_steady([&] { return encoder_unless_faulted(a); }, target, tolerance, window, timeout, axis_name(a),
-                           [](double rad) { return fmt::format("{:.4f} deg", rad / kDeg); });
+                           [](double rad) { return fmt::format("{:.4f} deg", rad / kDeg); }, OnInterrupt::kAbort, poll_period_);
+}
+
+std::chrono::duration<double> Stage::wait_both_settled(double tilt, double rotation, double tolerance,
+                                                       std::chrono::duration<double> window,
+                                                       std::chrono::duration<double> timeout) {
+  double tilt_at = 0.0, rotation_at = 0.0;
+  const auto farther = [&] {  // the larger of the two axes' distances from their targets
+    tilt_at = encoder_unless_faulted(StageAxis::kTilt);
+    rotation_at = encoder_unless_faulted(StageAxis::kRotation);
+    return std::max(std::abs(tilt_at - tilt), std::abs(rotation_at - rotation));
+  };
+  return wait_until_steady(farther, 0.0, tolerance, window, timeout,
+                           fmt::format("the stage (targets tilt {:.4f} deg, rotation {:.4f} deg)", tilt / kDeg, rotation / kDeg),
+                           [&](double off) {
+                             return off == 0.0 ? std::string("its targets")
+                                               : fmt::format("tilt {:.4f} deg, rotation {:.4f} deg ({:.4f} deg off)",
+                                                             tilt_at / kDeg, rotation_at / kDeg, off / kDeg);
+                           },
+                           OnInterrupt::kAbort, poll_period_);
 }
 
 }  // namespace ldvrig::rig

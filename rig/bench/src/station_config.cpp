@@ -2,6 +2,8 @@
 
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "ldvrig/rig/files/toml_file.hpp"
 
 namespace ldvrig::rig {
@@ -34,6 +36,8 @@ DeviceConfig read_device(const TomlReader& r, const std::string& section) {
   if (l.unit_id < 1 || l.unit_id > 247) r.fail(section + ".unit_id", "must be 1..247");
   l.response_timeout_s = r.positive(section + ".response_timeout_s", 0.2);
   l.byte_timeout_s = r.positive(section + ".byte_timeout_s", 0.05);
+  l.line_quiet_s = r.number(section + ".line_quiet_s", 0.0);
+  if (!(l.line_quiet_s >= 0.0 && l.line_quiet_s <= 5.0)) r.fail(section + ".line_quiet_s", "must be 0 (the response timeout) .. 5 s");
   l.retries = r.integer(section + ".retries", 2);
   if (l.retries < 0 || l.retries > 10) r.fail(section + ".retries", "must be 0..10");
   d.watchdog_s = r.number(section + ".watchdog_s", 1.0);
@@ -63,6 +67,20 @@ StationConfig StationConfig::load(const std::filesystem::path& file) {
   c.tilt = axis("limits.tilt_deg");
   c.rotation = axis("limits.rotation_deg");
   c.belt_limits = {r.positive("limits.belt_max_speed_mps"), file.string() + ": limits.belt_max_speed_mps"};
+  BenchWaits& w = c.waits;
+  const auto wait = [&](const char* key, double& value, double lo, double hi) {
+    const std::string k = std::string("waits.") + key;
+    value = r.number(k, value);
+    if (!(value >= lo && value <= hi)) r.fail(k, fmt::format("must be {} .. {}", lo, hi));
+  };
+  wait("poll_period_s", w.poll_period_s, 0.001, 1.0);
+  wait("home_timeout_s", w.home_timeout_s, 1.0, 3600.0);
+  wait("settle_timeout_s", w.settle_timeout_s, 1.0, 3600.0);
+  wait("settle_window_s", w.settle_window_s, 0.0, 10.0);
+  wait("settle_tolerance_deg", w.settle_tolerance_deg, 1e-6, 1.0);
+  wait("belt_band_mps", w.belt_band_mps, 1e-4, 1.0);
+  wait("belt_window_s", w.belt_window_s, 0.0, 10.0);
+  wait("belt_timeout_s", w.belt_timeout_s, 1.0, 3600.0);
   return c;
 }
 

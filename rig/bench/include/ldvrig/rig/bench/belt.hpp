@@ -44,6 +44,7 @@ class Belt {
   // as the drive reports a fault.
   std::chrono::duration<double> wait_at_speed(double speed_mps, double tolerance_mps, std::chrono::duration<double> window,
                                               std::chrono::duration<double> timeout);
+  void set_poll_period(std::chrono::duration<double> p) { poll_period_ = p; }  // of every wait
 
  private:
   double signed_speed(double encoder, unsigned status_word) const;
@@ -51,6 +52,7 @@ class Belt {
 
   MappedDevice device_;
   BeltLimits limits_;
+  std::chrono::duration<double> poll_period_ = kDefaultPollPeriod;
 };
 
 }  // namespace ldvrig::rig

@@ -41,14 +41,18 @@ class MappedDevice {
   const RegisterMap& map_;
 };
 
-// Polls sample() until it stays within tolerance of target for window; returns how long it took
-// to get there, or throws std::runtime_error "<what> did not settle at ...: it reads ...", or
-// Aborted when SIGINT or SIGTERM asked to stop (unless the wait is part of stopping).
+// Polls sample() every poll_period until it stays within tolerance of target for window; returns
+// how long it took to get there, or throws std::runtime_error "<what> did not settle at ...: it
+// reads ...", or Aborted when SIGINT or SIGTERM asked to stop (unless the wait is part of stopping).
+// The period paces the requests a wait sends (real drives' Modbus stacks are slow): 20 ms unless
+// the station's [waits] poll_period_s says otherwise.
 enum class OnInterrupt { kAbort, kCarryOn };
+inline constexpr std::chrono::duration<double> kDefaultPollPeriod{0.02};
 std::chrono::duration<double> wait_until_steady(const std::function<double()>& sample, double target, double tolerance,
                                                 std::chrono::duration<double> window,
                                                 std::chrono::duration<double> timeout, const std::string& what,
                                                 const std::function<std::string(double)>& show,
-                                                OnInterrupt on_interrupt = OnInterrupt::kAbort);
+                                                OnInterrupt on_interrupt = OnInterrupt::kAbort,
+                                                std::chrono::duration<double> poll_period = kDefaultPollPeriod);
 
 }  // namespace ldvrig::rig

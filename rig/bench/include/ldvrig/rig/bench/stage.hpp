@@ -65,6 +65,12 @@ class Stage {
   std::chrono::duration<double> wait_settled(StageAxis a, double target_rad, double tolerance_rad,
                                              std::chrono::duration<double> settle_window,
                                              std::chrono::duration<double> timeout);
+  // Both axes at once: settled when both encoders stay within tolerance of their targets for the
+  // window (one wait, not one axis after the other).
+  std::chrono::duration<double> wait_both_settled(double tilt_rad, double rotation_rad, double tolerance_rad,
+                                                  std::chrono::duration<double> settle_window,
+                                                  std::chrono::duration<double> timeout);
+  void set_poll_period(std::chrono::duration<double> p) { poll_period_ = p; }  // of every wait
 
  private:
   const AxisLimits& limits(StageAxis a) const { return a == StageAxis::kTilt ? tilt_ : rotation_; }
@@ -72,6 +78,7 @@ class Stage {
 
   MappedDevice device_;
   AxisLimits tilt_, rotation_;
+  std::chrono::duration<double> poll_period_ = kDefaultPollPeriod;
 };
 
 }  // namespace ldvrig::rig

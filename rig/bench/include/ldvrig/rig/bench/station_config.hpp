@@ -16,6 +16,18 @@ struct DeviceConfig {
   double watchdog_s = 1.0;  // the device's communication watchdog, where its map has one; 0 leaves it off
 };
 
+// How the bench's waits go: [waits] of the station file, every key optional with these defaults.
+struct BenchWaits {
+  double poll_period_s = 0.02;          // between two samples of a wait: 50 a second at most
+  double home_timeout_s = 30.0;         // homing both axes
+  double settle_timeout_s = 60.0;       // a move of both axes
+  double settle_window_s = 0.2;         // settled: both encoders within the tolerance this long...
+  double settle_tolerance_deg = 0.001;  // ...of their targets (stage move --tolerance-deg overrides)
+  double belt_band_mps = 0.01;          // at speed: the belt's encoder within this of the command...
+  double belt_window_s = 0.2;           // ...this long
+  double belt_timeout_s = 60.0;
+};
+
 struct StationConfig {
   std::filesystem::path file;
   std::string id;
@@ -23,6 +35,7 @@ struct StationConfig {
   AxisLimits tilt, rotation;
   BeltLimits belt_limits;
   std::filesystem::path lock_dir;  // [station] lock_dir, for BenchLock; empty: default_lock_dir()
+  BenchWaits waits;
 
   static StationConfig load(const std::filesystem::path& file);
 };
