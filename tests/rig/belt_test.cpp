@@ -5,6 +5,10 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <iterator>
 
 #include "ldvrig/fixtures/sim_belt.hpp"
 
@@ -106,4 +110,35 @@ TEST(Belt, AWaitPollsAtItsPeriodNotAsFastAsTheLinkAnswers) {
   EXPECT_LE(sent, static_cast<std::uint64_t>((waited / 0.05 + 2.0) * static_cast<double>(per_sample))) << sent << " in " << waited << " s";
   EXPECT_GE(sent, 2 * per_sample);
   b.belt.stop();
+}
+
+// Many drives take only function 06 (one register per write): a map says so, the driver writes
+// every register on its own (a 32-bit speed as two writes), and the drive never sees function 16;
+// a host that sends 16 to such a drive is told so by exception 1.
+TEST(Belt, ADriveThatTakesOnlyFunction06) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("belt-fc06-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ifstream in(kMaps / "sim-belt.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("[device]\n"), 9, "[device]\nwrite_function = 6\n");
+  std::ofstream(dir / "fc06-belt.toml") << text;
+  {
+    SimBelt sim(dir / "fc06-belt.toml", ModbusServer::tcp());
+    const RegisterMap map = RegisterMap::load(dir / "fc06-belt.toml");
+    ASSERT_EQ(map.write_function(), 6);
+    LinkConfig c;
+    c.port = sim.server().port();
+    ModbusLink link(c);
+    Belt belt(link, map, BeltLimits{3.0, "test"});
+    belt.run(1.5);
+    belt.wait_at_speed(1.5, 0.01, 100ms, 5s);
+    EXPECT_NEAR(sim.surface_speed(), 1.5, 0.01);
+    belt.stop();
+    belt.wait_at_speed(0.0, 0.01, 100ms, 5s);
+    EXPECT_EQ(sim.server().multiple_writes(), 0u);
+    const RegisterMap sixteen = RegisterMap::load(kMaps / "sim-belt.toml");
+    Belt wrong(link, sixteen, BeltLimits{3.0, "test"});
+    EXPECT_THAT([&] { wrong.run(1.0); }, ::testing::ThrowsMessage<ModbusError>(HasSubstr("Modbus exception 1")));
+  }
+  std::filesystem::remove_all(dir);
 }

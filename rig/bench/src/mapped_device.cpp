@@ -44,15 +44,23 @@ std::vector<double> MappedDevice::read_snapshot(const std::vector<std::string>& 
 void MappedDevice::write(const std::string& name, double value) {
   const Quantity& q = map_.quantity(name);
   if (!q.writable) throw ConfigError(map_.file().string() + ": quantity '" + name + "' is read-only");
-  link_.write(q.address, encode(q, value));
+  send(q.address, encode(q, value));
+}
+
+void MappedDevice::send(int address, const std::vector<std::uint16_t>& words) {
+  if (map_.write_function() == 16) {
+    link_.write(address, words);
+    return;
+  }
+  for (std::size_t i = 0; i < words.size(); ++i) link_.write_single(address + static_cast<int>(i), words[i]);
 }
 
 void MappedDevice::pulse(const std::string& control, const std::string& flag) { pulse_image(control, map_.flag(control, flag).image()); }
 
 void MappedDevice::pulse_image(const std::string& control, std::uint16_t image) {
   const Quantity& q = map_.quantity(control);
-  link_.write(q.address, std::vector<std::uint16_t>{image});
-  link_.write(q.address, std::vector<std::uint16_t>{0});
+  send(q.address, {image});
+  send(q.address, {0});
 }
 
 bool MappedDevice::flag(const std::string& status, unsigned word, const std::string& name) const {

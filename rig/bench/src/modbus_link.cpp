@@ -150,4 +150,10 @@ void ModbusLink::write(int address, std::span<const std::uint16_t> words) {
           [&](modbus_t* ctx) { return modbus_write_registers(ctx, address, n, words.data()) == n ? 0 : -1; });
 }
 
+void ModbusLink::write_single(int address, std::uint16_t word) {
+  if (writes_refused_)
+    throw ReadOnlyLink(describe() + ": a read-only command may not write (" + registers(address, 1) + "); nothing was sent");
+  attempt("write single " + registers(address, 1), [&](modbus_t* ctx) { return modbus_write_register(ctx, address, word) == 1 ? 0 : -1; });
+}
+
 }  // namespace ldvrig::rig

@@ -37,6 +37,8 @@ class MappedDevice {
   std::string describe() const { return link_.describe(); }
 
  private:
+  void send(int address, const std::vector<std::uint16_t>& words);  // by the map's write function
+
   ModbusLink& link_;
   const RegisterMap& map_;
 };

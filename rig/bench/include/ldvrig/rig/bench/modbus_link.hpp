@@ -67,9 +67,10 @@ class ModbusLink {
   ModbusLink(const ModbusLink&) = delete;
   ModbusLink& operator=(const ModbusLink&) = delete;
 
-  // Holding registers at PDU addresses (function 03 and 16).
+  // Holding registers at PDU addresses (function 03 and 16, or 06 for one register).
   std::vector<std::uint16_t> read(int address, int count);
   void write(int address, std::span<const std::uint16_t> words);  // throws ReadOnlyLink where writes are refused
+  void write_single(int address, std::uint16_t word);             // function 06, for drives that take no other
 
   // From now on every write throws ReadOnlyLink: the link of a command that only reads.
   void refuse_writes() { writes_refused_ = true; }

@@ -44,6 +44,9 @@ class RegisterMap {
   static RegisterMap load(const std::filesystem::path& file);
 
   const std::string& device_name() const { return device_name_; }
+  // How the device takes writes: 16 (write multiple registers, the default) or 6 (write single
+  // register; many drives take only this: a 32-bit value then goes as two writes, in address order).
+  int write_function() const { return write_function_; }
   const Quantity& quantity(const std::string& name) const;  // throws ConfigError naming the map
   bool has_quantity(const std::string& name) const { return quantities_.contains(name); }
   // A named flag of a register, e.g. flag("status", "fault"); throws ConfigError naming the map.
@@ -57,6 +60,7 @@ class RegisterMap {
  private:
   std::filesystem::path file_;
   std::string device_name_;
+  int write_function_ = 16;
   std::map<std::string, Quantity> quantities_;
   std::map<std::string, std::map<std::string, Flag>> flags_;
   std::map<std::string, std::map<int, std::string>> fault_texts_;
