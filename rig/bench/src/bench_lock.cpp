@@ -1,6 +1,7 @@
 #include "ldvrig/rig/bench/bench_lock.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -77,23 +78,38 @@ BenchLock::BenchLock(const std::vector<LinkConfig>& devices, const std::filesyst
                                       file.string()));
         throw BenchBusy(fmt::format("cannot lock {}: {}", file.string(), std::strerror(err)));
       }
+      // The holder before may have removed the file between our open and our lock: then the lock is
+      // on a file no one else will find, and the name is taken again.
+      struct stat held{}, named{};
+      if (fstat(fd, &held) != 0 || stat(file.c_str(), &named) != 0 || held.st_ino != named.st_ino || held.st_dev != named.st_dev) {
+        close(fd);
+        throw BenchBusy(fmt::format("the bench lock {} changed hands while it was taken; try again", file.string()));
+      }
       fds_.push_back(fd);
+      files_.push_back(file);
       const std::string line = fmt::format("pid {}: {}\n", getpid(), holder);
       if (ftruncate(fd, 0) != 0 || pwrite(fd, line.data(), line.size(), 0) != static_cast<ssize_t>(line.size()))
         throw BenchBusy(fmt::format("cannot write the bench lock {}: {}", file.string(), std::strerror(errno)));
     }
   } catch (...) {
-    for (const int fd : fds_) close(fd);
+    release();  // all or none
     throw;
   }
 }
 
-BenchLock::~BenchLock() {
-  for (const int fd : fds_) {
-    // The lock goes with the descriptor whatever the file holds: a line left behind names a past holder.
-    [[maybe_unused]] const int emptied = ftruncate(fd, 0);
-    close(fd);
+BenchLock::~BenchLock() { release(); }
+
+void BenchLock::release() {
+  // Removed while still locked, so that a lock folder does not fill with the files of past benches
+  // (a simulated bench takes new ports every run); a taker that opened it just before checks that
+  // the name still leads to the file it locked.
+  for (std::size_t i = 0; i < fds_.size(); ++i) {
+    std::error_code ec;
+    std::filesystem::remove(files_[i], ec);
+    close(fds_[i]);
   }
+  fds_.clear();
+  files_.clear();
 }
 
 }  // namespace ldvrig::rig

@@ -35,7 +35,10 @@ class BenchLock {
   BenchLock& operator=(const BenchLock&) = delete;
 
  private:
+  void release();
+
   std::vector<int> fds_;
+  std::vector<std::filesystem::path> files_;
 };
 
 // This process's command line, for the lock file ("ldvrig belt run --station ...").
