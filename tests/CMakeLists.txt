@@ -50,8 +50,15 @@ gtest_discover_tests(firmware_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 # The USB side, through the real libusb code path under umockdev: every test runs under
 # umockdev-wrapper (its preload emulates /dev and /sys).
 find_program(UMOCKDEV_WRAPPER umockdev-wrapper REQUIRED)
-add_executable(usb_tests usb/ldv_usb_test.cpp usb/ldv_capture_test.cpp)
-target_link_libraries(usb_tests PRIVATE ldvrig_procedures ldvrig_emulated_ldv GTest::gmock GTest::gtest_main)
+add_executable(usb_tests usb/ldv_usb_test.cpp)
+target_link_libraries(usb_tests PRIVATE ldvrig_firmware_host ldvrig_emulated_ldv GTest::gmock GTest::gtest_main)
 set_target_properties(usb_tests PROPERTIES CROSSCOMPILING_EMULATOR "${UMOCKDEV_WRAPPER}")
-gtest_discover_tests(usb_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(usb_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+
+# Captures as `ldv capture` makes them, some beside a CPU hog of their own (one spinning thread per
+# core): run alone, so that the load they make for themselves does not starve the tests beside them.
+add_executable(usb_capture_tests usb/ldv_capture_test.cpp)
+target_link_libraries(usb_capture_tests PRIVATE ldvrig_procedures ldvrig_emulated_ldv GTest::gmock GTest::gtest_main)
+set_target_properties(usb_capture_tests PROPERTIES CROSSCOMPILING_EMULATOR "${UMOCKDEV_WRAPPER}")
+gtest_discover_tests(usb_capture_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 add_subdirectory(layering)

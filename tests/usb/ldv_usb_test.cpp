@@ -139,12 +139,12 @@ TEST(LdvUsb, TheDeviceClockDriftIsEstimatedOnline) {
   LdvStream stream(ldv);
   EXPECT_FALSE(stream.stats().drift_ppm);
   ldv.start_stream();
-  const std::vector<TimedFrame> frames = collect(stream, 30000, std::chrono::seconds(45));  // 30 s
-  ASSERT_EQ(frames.size(), 30000u);
+  const std::vector<TimedFrame> frames = collect(stream, 60000, std::chrono::seconds(90));  // a minute
+  ASSERT_EQ(frames.size(), 60000u);
   ASSERT_TRUE(stream.stats().drift_ppm);
-  // Within 5 ppm whatever else the machine does: the line under the per-second minima is not
-  // tilted by the seconds in which the host was late (ClockSync's own tests, and the figures of
-  // 20 runs beside a CPU hog in docs/benchmarks.md).
+  // Within 5 ppm whatever else the machine does: the line under a minute of per-second minima is
+  // not tilted by the seconds in which the host was late (ClockSync's own tests; beside two CPU
+  // hogs, 30 s captures spread over +-4.7 ppm and minute-long ones less: docs/benchmarks.md).
   EXPECT_NEAR(*stream.stats().drift_ppm, 40.0, 5.0);
 }
 
