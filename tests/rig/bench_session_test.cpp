@@ -9,6 +9,7 @@
 
 #include <csignal>
 #include <fstream>
+#include <iterator>
 #include <thread>
 
 #include "sim_bench_fixture.hpp"
@@ -104,4 +105,59 @@ TEST(BenchLock, DiesWithItsHolder) {
   waitpid(child, nullptr, 0);
   EXPECT_NO_THROW(BenchLock({link}, dir, "the parent"));
   std::filesystem::remove_all(dir);
+}
+
+// Two operators are two users: the second meets the first one's lock (in the system's lock folder,
+// which both may write), takes it after the first ends, and takes it too after the first was killed
+// and left its file behind.
+namespace {
+// Whether the file comes to hold `text` within 10 s.
+bool eventually_holds(const std::filesystem::path& file, const std::string& text) {
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  for (;;) {
+    std::ifstream in(file);
+    const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (all.find(text) != std::string::npos) return true;
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(10ms);  // polling a file, with a bound
+  }
+}
+}  // namespace
+
+TEST(BenchLock, AnotherUserMeetsTheSameLock) {
+  if (getuid() != 0) GTEST_SKIP() << "acting as a second user needs root";
+  LinkConfig link;
+  link.port = 20000 + getpid() % 20000;
+  const auto as_nobody = [&](const char* expect) {
+    const pid_t child = fork();
+    if (child == 0) {
+      if (setgid(65534) != 0 || setuid(65534) != 0) _exit(3);
+      try {
+        const BenchLock mine({link}, "", "nobody's session");
+        _exit(std::string(expect) == "takes" ? 0 : 1);
+      } catch (const BenchBusy&) {
+        _exit(std::string(expect) == "busy" ? 0 : 2);
+      }
+    }
+    int status = 0;
+    waitpid(child, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  {
+    const BenchLock held({link}, "", "root's session");
+    EXPECT_EQ(as_nobody("busy"), 0);
+  }
+  EXPECT_EQ(as_nobody("takes"), 0);
+  const pid_t killed = fork();
+  if (killed == 0) {
+    const BenchLock held({link}, "", "a session that will be killed");
+    pause();
+    _exit(0);
+  }
+  const std::filesystem::path file = default_lock_dir() / lock_file_name(link);
+  ASSERT_TRUE(eventually_holds(file, "a session that will be killed"));
+  kill(killed, SIGKILL);
+  waitpid(killed, nullptr, 0);
+  EXPECT_EQ(as_nobody("takes"), 0);  // the file it left is open to every user
+  std::filesystem::remove(file);
 }

@@ -37,16 +37,16 @@ std::string read_holder(int fd) {
 }  // namespace
 
 std::filesystem::path default_lock_dir() {
-  std::error_code ec;
-  const std::filesystem::path run = "/run/lock/ldvrig";
-  std::filesystem::create_directories(run, ec);
-  if (!ec && access(run.c_str(), W_OK) == 0) return run;
-  return std::filesystem::temp_directory_path() / "ldvrig-locks";
+  // The system's own lock folder, which every user may write (1777 on Debian), so that two
+  // operators' sessions meet the same lock; the temporary folder where there is none.
+  const std::filesystem::path run = "/run/lock";
+  if (access(run.c_str(), W_OK) == 0) return run;
+  return std::filesystem::temp_directory_path();
 }
 
 std::string lock_file_name(const LinkConfig& l) {
-  if (l.transport == LinkConfig::Transport::kRtu) return "rtu" + safe_for_a_file_name(l.serial_port) + ".lock";
-  return safe_for_a_file_name(fmt::format("tcp_{}_{}_unit{}", l.host, l.port, l.unit_id)) + ".lock";
+  if (l.transport == LinkConfig::Transport::kRtu) return "ldvrig-rtu" + safe_for_a_file_name(l.serial_port) + ".lock";
+  return "ldvrig-" + safe_for_a_file_name(fmt::format("tcp_{}_{}_unit{}", l.host, l.port, l.unit_id)) + ".lock";
 }
 
 std::string this_command_line() {
@@ -69,6 +69,8 @@ BenchLock::BenchLock(const std::vector<LinkConfig>& devices, const std::filesyst
       const std::filesystem::path file = dir / name;
       const int fd = open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
       if (fd < 0) throw BenchBusy(fmt::format("cannot open the bench lock {}: {}", file.string(), std::strerror(errno)));
+      // Whatever the umask: the next operator, another user, must be able to take it after us.
+      [[maybe_unused]] const int shared = fchmod(fd, 0666);
       if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
         const int err = errno;
         const std::string who = read_holder(fd);

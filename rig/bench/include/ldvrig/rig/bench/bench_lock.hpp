@@ -18,11 +18,11 @@ class BenchBusy : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The lock folder when the station file names none: /run/lock/ldvrig where it can be made, else
-// ldvrig-locks in the temporary folder.
+// The lock folder when the station file names none: /run/lock (every user's), else the temporary
+// folder. The files are named ldvrig-*.lock.
 std::filesystem::path default_lock_dir();
 
-// The file that stands for a device's address: "tcp_127.0.0.1_1502_unit1.lock", "rtu_dev_ttyUSB0.lock".
+// The file that stands for a device's address: "ldvrig-tcp_127.0.0.1_1502_unit1.lock", "ldvrig-rtu_dev_ttyUSB0.lock".
 std::string lock_file_name(const LinkConfig& link);
 
 class BenchLock {
