@@ -65,6 +65,8 @@ TEST(RegisterMap, BadMapsNameTheFileAndTheKey) {
   EXPECT_THAT(load_error(d.path(), head + "[quantities.a]\naddress = 1\n[bits.a]\nx = 16\n"), HasSubstr("bits.a.x: must be a bit number"));
   EXPECT_THAT(load_error(d.path(), "[device]\nname = \"x\"\naddressing = \"pdu\"\nwrite_function = 3\n[quantities.a]\naddress = 1\n"),
               HasSubstr("device.write_function: must be 16 (write multiple registers) or 6"));
+  EXPECT_THAT(load_error(d.path(), "[device]\nname = \"x\"\naddressing = \"pdu\"\nwrite_function = 6.0\n[quantities.a]\naddress = 1\n"),
+              HasSubstr("device.write_function: must be 16"));
   EXPECT_THAT(load_error(d.path(), head + "[quantities.a\naddress = 1\n"), HasSubstr(f + ":4:"));
 }
 

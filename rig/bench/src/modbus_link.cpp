@@ -142,17 +142,20 @@ std::vector<std::uint16_t> ModbusLink::read(int address, int count) {
   return out;
 }
 
+void ModbusLink::refuse_if_read_only(int address, int count) const {
+  if (writes_refused_)
+    throw ReadOnlyLink(describe() + ": a read-only command may not write (" + registers(address, count) + "); nothing was sent");
+}
+
 void ModbusLink::write(int address, std::span<const std::uint16_t> words) {
   const int n = static_cast<int>(words.size());
-  if (writes_refused_)
-    throw ReadOnlyLink(describe() + ": a read-only command may not write (" + registers(address, n) + "); nothing was sent");
+  refuse_if_read_only(address, n);
   attempt("write holding " + registers(address, n),
           [&](modbus_t* ctx) { return modbus_write_registers(ctx, address, n, words.data()) == n ? 0 : -1; });
 }
 
 void ModbusLink::write_single(int address, std::uint16_t word) {
-  if (writes_refused_)
-    throw ReadOnlyLink(describe() + ": a read-only command may not write (" + registers(address, 1) + "); nothing was sent");
+  refuse_if_read_only(address, 1);
   attempt("write single " + registers(address, 1), [&](modbus_t* ctx) { return modbus_write_register(ctx, address, word) == 1 ? 0 : -1; });
 }
 

@@ -81,10 +81,12 @@ RegisterMap RegisterMap::load(const std::filesystem::path& file) {
   const std::string addressing = t["device"]["addressing"].value_or<std::string>("");
   if (addressing != "pdu" && addressing != "reference")
     fail(file, "device.addressing", "must be \"pdu\" (0-based addresses) or \"reference\" (4xxxx, 1-based)");
-  const auto write_function = t["device"]["write_function"].value_or<int64_t>(16);
+  // Present but not an integer ("6", 6.0) is an error too, not the default.
+  const auto write_node = t["device"]["write_function"];
+  const std::optional<int64_t> write_function = write_node ? write_node.value_exact<int64_t>() : std::optional<int64_t>(16);
   if (write_function != 6 && write_function != 16)
     fail(file, "device.write_function", "must be 16 (write multiple registers) or 6 (write single register)");
-  m.write_function_ = static_cast<int>(write_function);
+  m.write_function_ = static_cast<int>(*write_function);
   const WordOrder default_order = parse_order(t["device"]["word_order"].value_or<std::string>("high_first"), file, "device.word_order");
 
   const toml::table* qs = t["quantities"].as_table();

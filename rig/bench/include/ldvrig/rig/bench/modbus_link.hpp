@@ -82,7 +82,8 @@ class ModbusLink {
  private:
   void connect();
   void disconnect();
-  bool drain_until_quiet();  // RTU: discards what arrives until the line is quiet; whether anything came
+  bool drain_until_quiet();
+  void refuse_if_read_only(int address, int count) const;  // throws ReadOnlyLink  // RTU: discards what arrives until the line is quiet; whether anything came
   template <class Op>
   void attempt(const std::string& what, Op&& op);
 
