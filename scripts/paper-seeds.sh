@@ -1,9 +1,40 @@
 #!/usr/bin/env bash
-# The figures of the closing note of the foundation issue: the paper reproduction with its
-# floor over seeds 1 to 3 (or the seeds given). Needs a release build (scripts/main.sh makes one).
+# The paper's table over many seeds: `ldvrig paper` on each seed (1 to 10 unless seeds are given),
+# then one row per figure with every seed, their range, and the paper's value beside it: inside or
+# outside our range, or for Fig. 7 (which the route's geometry fixes) how far our mean is from it. Needs a release build (scripts/main.sh makes one).
+# Usage: scripts/paper-seeds.sh [--scenario paper|long] [SEED...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seeds=("${@:-1 2 3}")
-for seed in ${seeds[@]}; do
-  ./build/release/rig/ldvrig -q paper --seed "$seed" --floor --out "out/paper-seed$seed"
+scenario=paper
+if [[ "${1:-}" == "--scenario" ]]; then scenario="$2"; shift 2; fi
+seeds=("$@")
+[[ ${#seeds[@]} -gt 0 ]] || seeds=(1 2 3 4 5 6 7 8 9 10)
+out="out/paper-seeds-$scenario"
+for seed in "${seeds[@]}"; do
+  ./build/release/rig/ldvrig -q paper --scenario "$scenario" --seed "$seed" --out "$out/seed$seed" > "$out-seed$seed.log" 2>&1 \
+    || { cat "$out-seed$seed.log"; exit 1; }
 done
+python3 - "$out" "${seeds[@]}" <<'PY'
+import json, sys
+out, seeds = sys.argv[1], sys.argv[2:]
+rows = [("pure INS, horizontal (Fig. 5)", "ins", "max_horizontal_error_truth_m", 1020),
+        ("DR, design values, horizontal (Fig. 7a)", "dr_design", "max_horizontal_error_truth_m", (236,)),
+        ("DR, design values, altitude (Fig. 7b)", "dr_design", "max_altitude_error_truth_m", (559,)),
+        ("DR, calibrated, horizontal (Fig. 10a)", "dr_calibrated", "max_horizontal_error_truth_m", 5.5),
+        ("DR, calibrated, altitude (Fig. 10b)", "dr_calibrated", "max_altitude_error_truth_m", 0.36),
+        ("DR, true parameters, horizontal", "dr_true", "max_horizontal_error_truth_m", None),
+        ("DR, true parameters, altitude", "dr_true", "max_altitude_error_truth_m", None)]
+fmt = lambda v: f"{v:.0f}" if v >= 100 else f"{v:.2f}"
+print("| figure [m] | " + " | ".join(f"seed {s}" for s in seeds) + " | range | paper |")
+print("| --- |" + " ---: |" * (len(seeds) + 2))
+for name, f, key, paper in rows:
+    vals = [json.load(open(f"{out}/seed{s}/{f}.json"))[key] for s in seeds]
+    lo, hi = min(vals), max(vals)
+    if paper is None:
+        col = "-"
+    elif isinstance(paper, tuple):
+        col = f"{fmt(paper[0])} (our mean {100 * (sum(vals) / len(vals) / paper[0] - 1):+.1f} %)"
+    else:
+        col = f"{fmt(paper)} ({'inside' if lo <= paper <= hi else 'outside'})"
+    print(f"| {name} | " + " | ".join(fmt(v) for v in vals) + f" | {fmt(lo)} to {fmt(hi)} | {col} |")
+PY

@@ -1,5 +1,6 @@
 #include "ldvrig/nav/drive_simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -86,6 +87,7 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
     }
     if (k % every_truth == 0) {
       sink.truth(truth_of(state));
+      summary.max_displacement_m = std::max(summary.max_displacement_m, enu_offset(c.start, state.pos).head<2>().norm());
       ++summary.truth_samples;
     }
     if (progress && k % progress_every == 0) progress(static_cast<double>(k) / static_cast<double>(epochs));

@@ -11,6 +11,7 @@ namespace {
 
 struct PaperArgs {
   std::uint64_t seed = 1;
+  std::string scenario = "paper";
   std::filesystem::path out = "paper-run";
   bool floor = false;
 };
@@ -18,7 +19,7 @@ struct PaperArgs {
 double num(const nlohmann::json& j, const char* key) { return j.at(key).get<double>(); }
 
 void run_paper(const PaperArgs& a, const GlobalOptions& global) {
-  nav::ScenarioConfig c = nav::scenario_defaults("paper");
+  nav::ScenarioConfig c = nav::scenario_defaults(a.scenario);
   c.seed = a.seed;
   const std::filesystem::path drive = a.out / "drive";
   const nlohmann::json meta = run_sim_drive(c, drive, global);
@@ -44,8 +45,8 @@ void run_paper(const PaperArgs& a, const GlobalOptions& global) {
   }
 
   const nlohmann::json& route = meta["truth"]["route"];
-  fmt::print("\nPaper scenario, seed {}: {:.1f} km in {:.2f} h (paper: 55.6 km, 2.1 h)\n", a.seed,
-             route["distance_m"].get<double>() / 1000.0, route["duration_s"].get<double>() / 3600.0);
+  fmt::print("\nScenario {}, seed {}: {:.1f} km in {:.2f} h, at most {:.1f} km from the start (paper: 55.6 km, 2.1 h)\n", a.scenario, a.seed,
+             route["distance_m"].get<double>() / 1000.0, route["duration_s"].get<double>() / 3600.0, route["max_displacement_m"].get<double>() / 1000.0);
   fmt::print("{:<44} {:>12} {:>12} {:>10}\n", "figure (max over the drive)", "vs DGPS [m]", "vs truth [m]", "paper [m]");
   // Metres with two decimals; the floor's micrometres in scientific notation.
   const auto metres = [](double m) { return m < 0.01 ? fmt::format("{:.1e}", m) : fmt::format("{:.2f}", m); };
@@ -84,6 +85,8 @@ void add_paper_command(CLI::App& app, const GlobalOptions& global) {
       "and with the true LDV parameters. Writes OUT/drive/, OUT/ins.json, OUT/dr_design.json, OUT/calib.json\n"
       "(with _convergence.csv), OUT/dr_calibrated.json, OUT/dr_true.json (each DR and INS with _errors.csv).");
   cmd->add_option("--seed", a->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--scenario", a->scenario, "The paper's route, or the same drive along the straighter 'long' road")
+      ->check(CLI::IsMember({"paper", "long"}))->capture_default_str();
   cmd->add_option("--out", a->out, "Output folder")->capture_default_str();
   cmd->add_flag("--floor", a->floor, "Also simulate the error-free drive and report the simulator's floor");
   cmd->callback([a, &global] { run_paper(*a, global); });

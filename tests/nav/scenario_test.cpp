@@ -24,7 +24,7 @@ TEST(Scenario, UnknownScenarioIsRefusedWithTheKnownNames) {
     scenario_defaults("loop");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "unknown scenario 'loop' (known: paper, short, straight)");
+    EXPECT_STREQ(e.what(), "unknown scenario 'loop' (known: paper, long, short, straight)");
   }
 }
 

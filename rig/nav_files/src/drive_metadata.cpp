@@ -50,7 +50,8 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
                  {"vrw_ug_rthz", c.imu.vrw_ug_rthz}}},
         {"gnss", {{"sigma_horizontal_m", c.gnss.sigma_horizontal_m}, {"sigma_up_m", c.gnss.sigma_up_m},
                   {"outages", outages}, {"outlier_fraction", c.gnss.outlier_fraction}, {"outlier_m", c.gnss.outlier_m}}},
-        {"route", {{"duration_s", s.duration_s}, {"distance_m", s.distance_m}, {"speed_scale", c.speed_scale},
+        {"route", {{"duration_s", s.duration_s}, {"distance_m", s.distance_m},
+                   {"max_displacement_m", s.max_displacement_m}, {"speed_scale", c.speed_scale},
                    {"initial_yaw_deg", c.initial_yaw_deg},
                    {"start", {{"lat_deg", c.start.lat / kDeg}, {"lon_deg", c.start.lon / kDeg}, {"h_m", c.start.h}}}}}}},
   };

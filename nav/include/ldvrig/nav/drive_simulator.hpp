@@ -11,6 +11,7 @@ namespace ldvrig::nav {
 struct SimulationSummary {
   double duration_s = 0.0;
   double distance_m = 0.0;
+  double max_displacement_m = 0.0;  // farthest horizontal distance from the start
   ImuErrors imu_errors;  // as drawn
   std::size_t imu_samples = 0, ldv_samples = 0, gnss_fixes = 0, truth_samples = 0;
 };

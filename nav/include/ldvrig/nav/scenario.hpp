@@ -26,8 +26,9 @@ struct ScenarioConfig {
   double load_change_deg = 0.3;   // body pitch step when the load changes at the far end
 };
 
-// Known scenario names: "paper" (the seed experiment: 13 min static, out and back, 55.6 km in
-// about 2.1 h near 28.2 N 112.9 E), "short" (2 min static, a 10-minute loop for tests) and
+// Known scenario names: "paper" (the seed experiment: 13 min static, out and back along a
+// winding road at most 7.9 km from the start, 55.6 km in about 2.1 h near 28.2 N 112.9 E),
+// "long" (the same drive along a straighter road that goes 19.3 km out), "short" (2 min static, a 10-minute loop for tests) and
 // "straight" (one straight road at constant speed: no turns, no speed changes).
 std::vector<std::string> scenario_names();
 ScenarioConfig scenario_defaults(const std::string& name);  // throws std::invalid_argument
