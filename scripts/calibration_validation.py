@@ -4,11 +4,12 @@ calibrate, dead-reckon with the result and with the truth, and tabulate against 
 
 Needs a release build (scripts/main.sh makes one). Usage:
     scripts/calibration_validation.py [--out DIR] [--only SECTION ...]
-Sections: paper (seeds 1-10), other (other parameters, latitude, speeds), options (optional
+Sections: paper (seeds 1-20), other (other parameters, latitude, speeds), options (optional
 states against drives that have and lack those errors), robust (outages, outliers, dropouts, no
 maneuvers)."""
 import argparse
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -65,6 +66,12 @@ def print_rows(title, rows):
               f"{r['rejected']} | {r['dr_h']:.2f} / {r['dr_u']:.2f} | {r['dr_true_h']:.2f} / {r['dr_true_u']:.2f} |")
     n = sum(r["consistent"] for r in rows)
     print(f"\n{n} of {len(rows)} within 3 sigma on every parameter.")
+    # Whether the sigmas mean what they say: the RMS of error over sigma, 1 for an honest filter.
+    ratios = [f"{p} {math.sqrt(sum((r[p][1] / r[p][2]) ** 2 for r in rows) / len(rows)):.2f}" for p in ("phi_mz", "dtheta1", "dtheta2")]
+    print("RMS of error / sigma: " + ", ".join(ratios) + ".")
+    worse_h = max(r["dr_h"] - r["dr_true_h"] for r in rows)
+    worse_u = max(r["dr_u"] - r["dr_true_u"] for r in rows)
+    print(f"DR with the calibrated parameters against the true ones: at most {worse_h:+.2f} m horizontal, {worse_u:+.2f} m altitude.")
     for r in rows:
         for w in r["warnings"]:
             print(f"- {r['case']}: WARNING {w}")
@@ -80,15 +87,18 @@ def main():
     out = a.out
     other = ["--ldv-phi-mz-deg", 0.8, "--ldv-dtheta1-deg", 0.5, "--ldv-dtheta2-deg", -0.9]
     if "paper" in a.only:
-        print_rows("Paper scenario, the paper's values as truth, seeds 1 to 10",
-                   [case(out, f"paper-s{s}", ["--scenario", "paper", "--seed", s]) for s in range(1, 11)])
+        print_rows("Paper scenario, the paper's values as truth, seeds 1 to 20",
+                   [case(out, f"paper-s{s}", ["--scenario", "paper", "--seed", s]) for s in range(1, 21)])
     if "other" in a.only:
         rows = [case(out, f"other-params-s{s}", ["--scenario", "paper", "--seed", s, *other]) for s in range(1, 4)]
+        # The drive of the issue that asked for sharper dtheta: DR's height felt 0.0005 deg.
+        rows.append(case(out, "issue14-params-s23", ["--scenario", "paper", "--seed", 23, "--ldv-phi-mz-deg", 0.53,
+                                                     "--ldv-dtheta1-deg", -0.71, "--ldv-dtheta2-deg", 0.37]))
         rows += [case(out, f"lat45-fast-s{s}", ["--scenario", "paper", "--seed", s, "--lat-deg", 45.5, "--lon-deg", 8.9,
                                                 "--yaw-deg", -120, "--speed-scale", 1.6, "--ldv-phi-mz-deg", -0.5,
                                                 "--ldv-dtheta1-deg", 0.9, "--ldv-dtheta2-deg", 0.4]) for s in range(1, 4)]
-        print_rows("Other parameters (phi_mz +0.8, dtheta1 +0.5, dtheta2 -0.9 deg); 45.5 N at 1.6x the speeds with "
-                   "(-0.5, +0.9, +0.4) deg", rows)
+        print_rows("Other parameters (phi_mz +0.8, dtheta1 +0.5, dtheta2 -0.9 deg; and +0.53, -0.71, +0.37 deg on seed 23); "
+                   "45.5 N at 1.6x the speeds with (-0.5, +0.9, +0.4) deg", rows)
     if "options" in a.only:
         rows = []
         for s in range(1, 4):

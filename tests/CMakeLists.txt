@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(nav_tests
   nav/alignment_test.cpp
   nav/bench_fit_test.cpp
+  nav/calibration_consistency_test.cpp
   nav/csv_reader_test.cpp
   nav/earth_test.cpp
   nav/ins_error_model_test.cpp

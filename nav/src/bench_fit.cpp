@@ -40,13 +40,24 @@ BenchParameters unpack(const Eigen::VectorXd& x, const BenchFitOptions& o, const
   return p;
 }
 
-// Weighted residuals (measured - predicted) / sigma, both probes per observation.
+// The inverse Cholesky factor of a pose's covariance: the probes' own variances plus the belt
+// speed's, common to both through dv_i/dV = v_i / V (the model is linear in V).
+Eigen::Matrix2d whitening(const BenchObservation& o) {
+  Eigen::Matrix2d cov = Eigen::Vector2d(o.sigma_v1 * o.sigma_v1, o.sigma_v2 * o.sigma_v2).asDiagonal();
+  if (o.sigma_belt_mps > 0.0 && std::abs(o.pose.belt_speed_mps) > 0.0) {
+    const Eigen::Vector2d g = Eigen::Vector2d(o.v1, o.v2) / o.pose.belt_speed_mps;
+    cov += g * g.transpose() * (o.sigma_belt_mps * o.sigma_belt_mps);
+  }
+  const Eigen::Matrix2d L = cov.llt().matrixL();
+  return L.inverse();
+}
+
+// Weighted residuals: the whitened measured - predicted, both probes per observation.
 Eigen::VectorXd weighted_residuals(const std::vector<BenchObservation>& obs, const BenchParameters& p, double theta_d) {
   Eigen::VectorXd r(2 * static_cast<Eigen::Index>(obs.size()));
   for (std::size_t k = 0; k < obs.size(); ++k) {
     const ProbeSpeeds s = predict_bench(p, obs[k].pose, theta_d);
-    r[2 * static_cast<Eigen::Index>(k)] = (obs[k].v1 - s.v1) / obs[k].sigma_v1;
-    r[2 * static_cast<Eigen::Index>(k) + 1] = (obs[k].v2 - s.v2) / obs[k].sigma_v2;
+    r.segment<2>(2 * static_cast<Eigen::Index>(k)) = whitening(obs[k]) * Eigen::Vector2d(obs[k].v1 - s.v1, obs[k].v2 - s.v2);
   }
   return r;
 }
@@ -116,6 +127,7 @@ BenchFit fit_bench(const std::vector<BenchObservation>& obs, const BenchFitOptio
   fit.chi2 = r.squaredNorm();
   fit.dof = 2 * static_cast<int>(obs.size()) - n;
   fit.covariance = (J.transpose() * J).inverse();
+  fit.bound = fit.covariance.diagonal().cwiseSqrt();
   if (fit.dof > 0 && fit.chi2 / fit.dof > 1.0) fit.covariance *= fit.chi2 / fit.dof;
   for (const BenchObservation& b : obs) {
     const ProbeSpeeds s = predict_bench(fit.parameters, b.pose, o.theta_d);

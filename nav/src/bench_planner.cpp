@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace ldvrig::nav {
@@ -14,6 +15,16 @@ double trapezoid_s(double distance, double v, double a) {
   if (distance < 1e-12) return 0.0;
   const double ramp = v * v / a;  // distance of accelerating and braking at full speed
   return distance < ramp ? 2.0 * std::sqrt(distance / a) : distance / v + v / a;
+}
+
+// The encoder's mean over a dwell: its white noise averaged, and its ripple's mean over the dwell
+// (RMS over the ripple's phase: A / sqrt(2) |sinc(pi f T)|).
+double belt_speed_sigma(const PlanPose& p, const BenchDynamics& d) {
+  const double readings = std::max(1.0, p.dwell_s * d.encoder_rate_hz);
+  const double x = std::numbers::pi * d.belt_ripple_hz * p.dwell_s;
+  const double sinc = x > 0.0 ? std::sin(x) / x : 1.0;
+  const double ripple = d.belt_ripple_fraction * std::abs(p.pose.belt_speed_mps) / std::sqrt(2.0) * std::abs(sinc);
+  return std::hypot(d.belt_encoder_noise_mps / std::sqrt(readings), ripple);
 }
 
 }  // namespace
@@ -43,7 +54,7 @@ std::vector<BenchObservation> expected_observations(const std::vector<PlanPose>&
   for (const PlanPose& p : plan) {
     const ProbeSpeeds s = predict_bench(at, p.pose);
     const double sigma = d.probe_noise_mps / std::sqrt(std::max(1.0, p.dwell_s * d.rate_hz));
-    obs.push_back({p.pose, s.v1, s.v2, sigma, sigma});
+    obs.push_back({p.pose, s.v1, s.v2, sigma, sigma, belt_speed_sigma(p, d)});
   }
   return obs;
 }

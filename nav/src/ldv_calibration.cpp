@@ -23,11 +23,16 @@ using VecX = Eigen::VectorXd;
 using namespace ins_state;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kStandardGravity = 9.80665;
+constexpr double kTrackModelVar = 1e-3 * 1e-3;  // m^2: the track's position at the fix's instant
+constexpr double kHeldAcceleration = 2.0;       // m/s^2: how far the velocity may change while held
+constexpr double kLostAfterS = 10.0;            // every fix refused this long: the filter has lost the DGPS
+constexpr double kRestartVelocityVar = 0.5 * 0.5;
 
 // Where each state lives in the state vector.
 struct Layout {
   int phi_mz = kCount, dtheta = kCount + 1;
   int scale = -1, lever_arm = -1, delay = -1;
+  int track = -1;  // the LDV track's position error, east, north, up (m)
   int n = kCount + 3;
   explicit Layout(const CalibrationOptions& o) {
     if (o.estimate_scale) scale = n++;
@@ -36,41 +41,66 @@ struct Layout {
       n += 3;
     }
     if (o.estimate_delay) delay = n++;
+    track = n;
+    n += 3;
   }
 };
 
-// Trapezoidal integral over an interval of the LDV velocity in n and of its measurement rows.
-struct LdvWindow {
-  Vec3 integral = Vec3::Zero();
-  MatX h_integral;
-  double valid_time = 0.0;
-  std::size_t samples = 0;
+// The LDV's own dead-reckoned track: its velocity in n integrated (trapezoidal) from the last
+// update, and the integral of its Jacobian rows over the current covariance step, which carries
+// the parameters' errors into the track's position error. Over invalid samples the last valid
+// velocity is held; the longest hold since the last update says whether the track can be trusted.
+struct LdvTrack {
+  Geodetic anchor;                    // the track's position at the last update
+  Vec3 moved = Vec3::Zero();          // m, ENU, since the anchor
+  MatX h_step;                        // integral of the rows over the covariance step
+  double longest_hold = 0.0;          // s, since the last update
+  double hold_variance = 0.0;         // m^2 per axis, what the holds since the last update may have missed
   bool has_prev = false;
   double prev_t = 0.0;
   Vec3 prev_v = Vec3::Zero();
   MatX prev_h;
+  double hold_start = -1.0;           // the last valid sample's time while holding, else < 0
 
-  // Starts a new interval; the last sample, taken at its start, begins the new trapezoid.
-  void restart(int n) {
-    integral.setZero();
-    h_integral = MatX::Zero(3, n);
-    valid_time = 0.0;
-    samples = 0;
+  Geodetic position() const { return displace(anchor, moved); }
+  void reanchor(const Geodetic& at) {
+    anchor = at;
+    moved.setZero();
+    longest_hold = hold_start >= 0.0 ? prev_t - hold_start : 0.0;
+    hold_variance = 0.0;
   }
   void add(double t, const Vec3& v, const MatX& h) {
     if (has_prev) {
       const double dt = t - prev_t;
-      integral += 0.5 * (prev_v + v) * dt;
-      h_integral += 0.5 * (prev_h + h) * dt;
-      valid_time += dt;
+      moved += 0.5 * (prev_v + v) * dt;
+      h_step += 0.5 * (prev_h + h) * dt;
     }
-    ++samples;
+    end_hold(t);
     has_prev = true;
     prev_t = t;
     prev_v = v;
     prev_h = h;
   }
-  void gap() { has_prev = false; }
+  // An invalid sample: hold the last valid velocity (the vehicle's acceleration over the hold is
+  // what the track misses).
+  void hold(double t) {
+    if (!has_prev) return;
+    const double dt = t - prev_t;
+    moved += prev_v * dt;
+    h_step += prev_h * dt;
+    if (hold_start < 0.0) hold_start = prev_t;
+    prev_t = t;
+  }
+
+ private:
+  void end_hold(double t) {
+    if (hold_start < 0.0) return;
+    const double held = t - hold_start;
+    longest_hold = std::max(longest_hold, held);
+    const double missed = 0.5 * kHeldAcceleration * held * held;
+    hold_variance += missed * missed;
+    hold_start = -1.0;
+  }
 };
 
 class LdvCalibrationFilter final : public Navigator {
@@ -80,10 +110,15 @@ class LdvCalibrationFilter final : public Navigator {
       : o_(o), layout_(o), ins_(a.state, a.last_sample), vertical_(DriveReferences{refs.gnss, {}}),
         fixes_(refs.gnss), ldv_reader_(dir), result_(std::move(result)), prev_sample_(a.last_sample),
         gyro_bias_(a.gyro_bias), accel_bias_(a.accel_bias) {
-    has_ldv_ = ldv_reader_.next(next_ldv_);
+      // The track starts at the end of the alignment: the samples before it are not its.
+    do has_ldv_ = ldv_reader_.next(next_ldv_);
+    while (has_ldv_ && next_ldv_.t < a.state.t - 1e-6);
     assumed_.theta_d = o.theta_d;
     init_covariance(a);
-    window_.restart(layout_.n);
+    track_.anchor = a.state.pos;
+    track_.h_step = MatX::Zero(3, layout_.n);
+    last_update_t_ = a.state.t;
+    if (o_.smoother) transition_since_update_ = MatX::Identity(layout_.n, layout_.n);
     while (next_fix_ < fixes_.size() && fixes_[next_fix_].t <= a.state.t + 1e-6) ++next_fix_;
     publish();
   }
@@ -127,6 +162,19 @@ class LdvCalibrationFilter final : public Navigator {
     if (layout_.lever_arm >= 0)
       P_.block(layout_.lever_arm, layout_.lever_arm, 3, 3).diagonal().setConstant(o_.prior_lever_arm_m * o_.prior_lever_arm_m);
     if (layout_.delay >= 0) P_(layout_.delay, layout_.delay) = o_.prior_delay_s * o_.prior_delay_s;
+    start_track_at_ins(std::pow(0.05, 2));
+  }
+
+  // The track starts where the INS is: east and north with the INS's position error (the same
+  // error, so the same rows of P), up with the DGPS height's variance.
+  void start_track_at_ins(double up_variance) {
+    const int t = layout_.track;
+    P_.middleRows(t, 3).setZero();
+    P_.middleCols(t, 3).setZero();
+    P_.middleRows(t, 2) = P_.middleRows(kPosition, 2);
+    P_.middleCols(t, 2) = P_.middleCols(kPosition, 2);
+    P_(t + 2, t + 2) = up_variance;
+    track_.reanchor(ins_.state().pos);
   }
 
   // Every 0.1 s: heading and speed changes while moving.
@@ -171,40 +219,48 @@ class LdvCalibrationFilter final : public Navigator {
   void store_smoother_step(const MatX& prior) {
     if (!o_.smoother) return;
     if (!corrections_.empty()) {
-      MatX Phi = MatX::Identity(layout_.n, layout_.n);
-      Phi.topLeftCorner<kCount, kCount>() = transition_since_update_;
       // A = P+ Phi' (P-)^-1, from the symmetric solve (P-) A' = Phi P+.
-      const MatX A = prior.ldlt().solve(Phi * last_posterior_).transpose();
+      const MatX A = prior.ldlt().solve(transition_since_update_ * last_posterior_).transpose();
       gains_.push_back(A);
       residuals_.push_back(last_posterior_ - A * prior * A.transpose());
     }
   }
 
+  // Phi = [[Phi_ins, 0, 0], [0, I, 0], [G_ins, G_ldv, I]]: the INS errors move by their dynamics,
+  // the LDV's parameters are constants and the track's error grows by the integral of its rows.
   void propagate_covariance() {
     const double dt = cov_elapsed_;
     const Mat12 F = ins_error_dynamics(ins_.state(), cov_force_ / dt);
     const Mat12 Fdt = F * dt;
-    const Mat12 Phi = Mat12::Identity() + Fdt + 0.5 * Fdt * Fdt;
-    if (o_.smoother) transition_since_update_ = Phi * transition_since_update_;
-    const int m = layout_.n - kCount;
-    const Mat12 Pii = P_.topLeftCorner<kCount, kCount>();
-    P_.topLeftCorner<kCount, kCount>() =
-        Phi * Pii * Phi.transpose() +
+    MatX Phi = MatX::Identity(layout_.n, layout_.n);
+    Phi.topLeftCorner<kCount, kCount>() += Fdt + 0.5 * Fdt * Fdt;
+    Phi.middleRows(layout_.track, 3) += track_.h_step;
+    P_ = Phi * P_ * Phi.transpose();
+    P_.topLeftCorner<kCount, kCount>() +=
         ins_process_noise(o_.imu.arw_deg_rth * kDeg / 60.0, o_.imu.vrw_ug_rthz * 1e-6 * kStandardGravity, dt);
-    if (m > 0) {
-      P_.topRightCorner(kCount, m) = Phi * P_.topRightCorner(kCount, m);
-      P_.bottomLeftCorner(m, kCount) = P_.topRightCorner(kCount, m).transpose();
-    }
+    P_.block<3, 3>(layout_.track, layout_.track) += track_noise(dt);
+    if (o_.smoother) transition_since_update_ = Phi * transition_since_update_;
+    track_.h_step.setZero();
     cov_force_.setZero();
     cov_elapsed_ = 0.0;
+  }
+
+  // The probes' white noise integrated into the track (through the model's inverse, forward and
+  // vertical in m), and what the linear model misses, as a velocity white noise.
+  Mat3 track_noise(double dt) const {
+    const double sample_dt = 1.0 / o_.ldv_rate_hz;
+    const double forward = std::sqrt(0.5) / std::cos(assumed_.theta_d), up = std::sqrt(0.5) / std::sin(assumed_.theta_d);
+    const Vec3 probe_var_m = Vec3(0.0, forward * forward, up * up) * (o_.ldv_noise_mps * o_.ldv_noise_mps * sample_dt * dt);
+    const Mat3 C = ins_.state().q_b_n.toRotationMatrix();
+    return C * probe_var_m.asDiagonal() * C.transpose() + Mat3::Identity() * (o_.ldv_model_mps_rthz * o_.ldv_model_mps_rthz * dt);
   }
 
   void accumulate_ldv(const ImuSample& s, double dt, const Vec3& accel_n) {
     while (has_ldv_ && next_ldv_.t <= s.t + 1e-6) {
       const LdvSample x = next_ldv_;
-      has_ldv_ = ldv_reader_.next(next_ldv_);
+        has_ldv_ = ldv_reader_.next(next_ldv_);
       if (!x.valid) {
-        window_.gap();
+        track_.hold(x.t);
         continue;
       }
       const LdvVelocity lv = ldv_velocity_with_jacobian(assumed_, {x.v1, x.v2}, ins_.state().q_b_n.toRotationMatrix(), s.dtheta / dt, accel_n);
@@ -216,65 +272,77 @@ class LdvCalibrationFilter final : public Navigator {
       if (layout_.scale >= 0) h.col(layout_.scale) = j.scale;
       if (layout_.lever_arm >= 0) h.block<3, 3>(0, layout_.lever_arm) = j.lever_arm;
       if (layout_.delay >= 0) h.col(layout_.delay) = j.delay;
-      window_.add(x.t, lv.v_n, h);
+      track_.add(x.t, lv.v_n, h);
     }
   }
 
-  void open_window(const GnssFix& fix) {
-    window_open_ = true;
-    window_t0_ = fix.t;
-    window_gnss_ = fix;
-    window_ins_ = ins_.state().pos;
-    window_.restart(layout_.n);
+  // Rows: the INS position minus the DGPS fix (east, north), and the LDV track's position minus
+  // the same fix (east, north, up). Both share the fix's noise, and the fix's noise is white, so
+  // R is exact and no information is counted twice. The track's rows wait for an interval that
+  // the LDV covered; after one it did not, the track starts afresh from the INS.
+  void dgps_update(const GnssFix& fix) {
+    const double span = fix.t - last_update_t_;
+    if (span > o_.max_interval_s + 1e-9) ++result_->outage_restarts;
+    const bool trusted = track_.has_prev && track_.longest_hold <= o_.max_ldv_hold_s;
+    if (!trusted) ++result_->ldv_rows_skipped;
+    P_.block<3, 3>(layout_.track, layout_.track).diagonal().array() += track_.hold_variance;
+    track_.hold_variance = 0.0;
+    if (trusted && try_update(fix, true)) return;
+    // Without the track's rows: an untrusted track, or one the gate refused. The track starts
+    // afresh from the INS. A fix the INS alone accepts was refused for the track's sake: what the
+    // LDV's model lacks (a lever arm, a delay) has built up in it.
+    if (try_update(fix, false)) {
+      if (trusted) ++result_->ldv_rows_rejected;
+      start_track_at_ins(fix.sigma_enu.z() * fix.sigma_enu.z());
+      first_refused_t_.reset();
+      return;
+    }
+    if (!first_refused_t_) first_refused_t_ = fix.t;
+    if (fix.t - *first_refused_t_ > kLostAfterS) restart_from(fix);
   }
 
-  void dgps_update(const GnssFix& fix) {
-    const double span = fix.t - window_t0_;
-    const bool full = window_open_ && span <= o_.max_interval_s + 1e-9;
-    if (window_open_ && !full) ++result_->outage_restarts;
-    const bool with_ldv = full && window_.valid_time >= o_.min_ldv_coverage * span;
-    if (full && !with_ldv) ++result_->ldv_rows_skipped;
-    const int rows = full ? (with_ldv ? 7 : 4) : 2;
+  // Every fix refused for kLostAfterS: the filter has lost the DGPS (its errors grew past what
+  // its covariance says, e.g. from an LDV unlike its model). Take the position from the fix,
+  // loosen the velocity, and go on; the calibration says so.
+  void restart_from(const GnssFix& fix) {
+    NavState st = ins_.state();
+    st.pos.lat = fix.pos.lat;
+    st.pos.lon = fix.pos.lon;
+    ins_.set_state(st);
+    for (int k : {kPosition, kPosition + 1, kVelocity, kVelocity + 1}) {
+      P_.row(k).setZero();
+      P_.col(k).setZero();
+    }
+    P_(kPosition, kPosition) = fix.sigma_enu.x() * fix.sigma_enu.x();
+    P_(kPosition + 1, kPosition + 1) = fix.sigma_enu.y() * fix.sigma_enu.y();
+    P_(kVelocity, kVelocity) = P_(kVelocity + 1, kVelocity + 1) = kRestartVelocityVar;
+    start_track_at_ins(fix.sigma_enu.z() * fix.sigma_enu.z());
+    ++result_->restarts;
+    first_refused_t_.reset();
+    last_update_t_ = fix.t;
+  }
 
+  // Rows: the INS position minus the DGPS fix (east, north), and the LDV track's position minus
+  // the same fix (east, north, up). Both share the fix's noise, and the fix's noise is white, so
+  // R is exact and no information is counted twice. False when the gate refuses the fix.
+  bool try_update(const GnssFix& fix, bool with_ldv) {
+    const int rows = with_ldv ? 5 : 2;
     MatX H = MatX::Zero(rows, layout_.n);
     VecX z(rows);
     MatX R = MatX::Zero(rows, rows);
-    const Vec3 sg1 = fix.sigma_enu.cwiseAbs2();
-    // Position: INS minus DGPS, east and north.
-    const Vec3 dp = enu_offset(fix.pos, ins_.state().pos);
-    const int ip = 0;
-    z.segment<2>(ip) = dp.head<2>();
-    H(ip, kPosition) = H(ip + 1, kPosition + 1) = 1.0;
-    R(ip, ip) = sg1.x();
-    R(ip + 1, ip + 1) = sg1.y();
-    if (full) {
-      const Vec3 sg0 = window_gnss_.sigma_enu.cwiseAbs2();
-      const Vec3 var_vg = (sg0 + sg1) / (span * span);
-      const Vec3 cov_p_vg = sg1 / span;  // the fix is in both the position and the DGPS velocity
-      const Vec3 v_g = enu_offset(window_gnss_.pos, fix.pos) / span;
-      const Vec3 v_ins = enu_offset(window_ins_, ins_.state().pos) / span;
-      const int iv = 2;
-      z.segment<2>(iv) = (v_ins - v_g).head<2>();
-      H(iv, kVelocity) = H(iv + 1, kVelocity + 1) = 1.0;
-      constexpr double kInsModelVar = 1e-3 * 1e-3;  // instantaneous dv against its interval mean
-      for (int k = 0; k < 2; ++k) {
-        R(iv + k, iv + k) = var_vg[k] + kInsModelVar;
-        R(ip + k, iv + k) = R(iv + k, ip + k) = cov_p_vg[k];
-      }
-      if (with_ldv) {
-        const int il = 4;
-        const Vec3 v_l = window_.integral / window_.valid_time;
-        z.segment<3>(il) = v_l - v_g;
-        H.block(il, 0, 3, layout_.n) = window_.h_integral / window_.valid_time;
-        const double n = std::max<double>(1.0, static_cast<double>(window_.samples));
-        const double ldv_var = o_.ldv_noise_mps * o_.ldv_noise_mps / n + o_.ldv_model_sigma_mps * o_.ldv_model_sigma_mps;
-        for (int k = 0; k < 3; ++k) {
-          R(il + k, il + k) = var_vg[k] + ldv_var;
-          if (k < 2) {
-            R(il + k, iv + k) = R(iv + k, il + k) = var_vg[k];
-            R(il + k, ip + k) = R(ip + k, il + k) = cov_p_vg[k];
-          }
-        }
+    const Vec3 sg = fix.sigma_enu.cwiseAbs2();
+    const int ip = 0, il = 2;
+    z.segment<2>(ip) = enu_offset(fix.pos, ins_.state().pos).head<2>();
+    for (int k = 0; k < 2; ++k) {
+      H(ip + k, kPosition + k) = 1.0;
+      R(ip + k, ip + k) = sg[k];
+    }
+    if (with_ldv) {
+      z.segment<3>(il) = enu_offset(fix.pos, track_.position());
+      for (int k = 0; k < 3; ++k) {
+        H(il + k, layout_.track + k) = 1.0;
+        R(il + k, il + k) = sg[k] + kTrackModelVar;
+        if (k < 2) R(ip + k, il + k) = R(il + k, ip + k) = sg[k];
       }
     }
 
@@ -287,11 +355,10 @@ class LdvCalibrationFilter final : public Navigator {
     epoch.nis = nis;
     epoch.rows = rows;
     if (nis > chi_square_quantile(rows, o_.gate_sigma)) {
-      ++result_->rejected_fixes;
+      if (!with_ldv) ++result_->rejected_fixes;
       epoch.accepted = false;
-      if (!full) window_open_ = false;
       record(epoch);
-      return;
+      return false;
     }
     store_smoother_step(P_);
     const MatX K = llt.solve(PHt.transpose()).transpose();
@@ -307,10 +374,13 @@ class LdvCalibrationFilter final : public Navigator {
       transition_since_update_.setIdentity();
     }
     ++result_->updates;
-    if (with_ldv) ++result_->ldv_updates;
+    if (with_ldv) {
+      ++result_->ldv_updates;
+      track_.reanchor(track_.position());
+    }
     last_update_t_ = fix.t;
-    open_window(fix);
     record(epoch);
+    return true;
   }
 
   void apply(const VecX& x) {
@@ -327,6 +397,7 @@ class LdvCalibrationFilter final : public Navigator {
     if (layout_.scale >= 0) assumed_.errors.scale += x(layout_.scale);
     if (layout_.lever_arm >= 0) assumed_.lever_arm_b += x.segment<3>(layout_.lever_arm);
     if (layout_.delay >= 0) assumed_.delay_s += x(layout_.delay);
+    track_.moved -= x.segment<3>(layout_.track);
   }
 
   double sigma(int i) const { return i >= 0 ? std::sqrt(P_(i, i)) : 0.0; }
@@ -377,16 +448,13 @@ class LdvCalibrationFilter final : public Navigator {
   std::vector<LdvInstallation> assumed_at_update_;
   std::vector<MatX> gains_, residuals_;
   MatX last_posterior_;
-  Mat12 transition_since_update_ = Mat12::Identity();
+  MatX transition_since_update_;
   Vec3 cov_force_ = Vec3::Zero();
   double cov_elapsed_ = 0.0;
 
-  bool window_open_ = false;
-  double window_t0_ = 0.0;
-  double last_update_t_ = -1e300;
-  GnssFix window_gnss_;
-  Geodetic window_ins_;
-  LdvWindow window_;
+  double last_update_t_ = 0.0;
+  std::optional<double> first_refused_t_;  // the first fix refused since the last accepted one
+  LdvTrack track_;
 };
 
 }  // namespace

@@ -60,9 +60,22 @@ nlohmann::json observability_warnings(const nav::CalibrationResult& r, const Cal
           ? std::string("with the scale factor estimated, dtheta_1 + dtheta_2 and the scale both stretch the forward "
                         "speed and part only through the vertical velocity: drive grades up and down, or leave the "
                         "scale out")
-          : std::string("the inclinations show in the forward and vertical speed: drive longer at speed");
+          : fmt::format("the inclinations show in the forward and vertical speed, and the vertical part separates from "
+                        "the INS's tilt (which the accelerometer biases mask) only when the heading changes; this drive "
+                        "turned {:.0f} deg: drive longer, at speed, with turns",
+                        r.turned_deg);
   check("dtheta1", r.sigma_ldv.y(), a.warn_dtheta_deg, incl);
   check("dtheta2", r.sigma_ldv.z(), a.warn_dtheta_deg, incl);
+  // A model that fits the LDV leaves the gate almost nothing to refuse (1 in 10,000 by design).
+  if (r.ldv_rows_rejected * 100 > r.updates)
+    w.push_back(fmt::format("the LDV's track disagreed with the DGPS beyond the gate in {} of {} updates (made without "
+                            "it): the LDV does something the model leaves out; a lever arm or an output delay? try "
+                            "--lever-arm --delay",
+                            r.ldv_rows_rejected, r.updates));
+  if (r.restarts > 0)
+    w.push_back(fmt::format("the filter lost the DGPS {} times (every fix refused for 10 s) and restarted from a fix: "
+                            "its errors outgrew its model; nothing it estimated can be trusted",
+                            r.restarts));
   return w;
 }
 
@@ -114,6 +127,8 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   j["updates"] = r.updates;
   j["rejected_fixes"] = r.rejected_fixes;
   j["ldv_rows_skipped"] = r.ldv_rows_skipped;
+  j["ldv_rows_rejected"] = r.ldv_rows_rejected;
+  j["restarts"] = r.restarts;
   j["outage_restarts"] = r.outage_restarts;
   j["maneuvers"] = {{"turned_deg", r.turned_deg}, {"speed_changes_mps", r.speed_changes_mps}};
   j["options"] = {{"smoother", fo.smoother},

@@ -169,7 +169,9 @@ TEST_F(Cli, CalibrateWarnsWhenTheDriveHasNoManeuvers) {
   const Result r = run_ldvrig("-q calibrate " + straight.string() + " --out " + (scratch_.path() / "c.json").string(),
                               scratch_.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("WARNING: phi_mz not calibrated"));
+  // Without turns the INS's tilt and its accelerometer biases stay one: the vertical speed, and
+  // with it dtheta_1 - dtheta_2, is known no better than the biases' prior.
+  EXPECT_THAT(r.err, HasSubstr("WARNING: dtheta1 not calibrated"));
   EXPECT_THAT(r.err, HasSubstr("turned 0 deg"));
   const nlohmann::json j = json_at(scratch_.path() / "c.json");
   EXPECT_FALSE(j["calibrated"].get<bool>());

@@ -28,14 +28,21 @@ std::unique_ptr<StreamedFile> open_csv(const std::filesystem::path& file, const 
 
 // Mean and standard error of the mean.
 struct Stats {
-  double n = 0, sum = 0, sum_sq = 0;
+  double n = 0, sum = 0, sum_sq = 0, sum_diff_sq = 0, last = 0;
   void add(double v) {
+    if (n > 0) sum_diff_sq += (v - last) * (v - last);
     n += 1;
     sum += v;
     sum_sq += v * v;
+    last = v;
   }
   double mean() const { return n > 0 ? sum / n : 0.0; }
+  // The standard error of the mean from the spread: what the readings' own variation allows.
   double sem() const { return n > 1 ? std::sqrt(std::max(0.0, (sum_sq - sum * sum / n) / (n - 1)) / n) : 0.0; }
+  // The same of their white noise alone, from successive differences (von Neumann): a slow change
+  // that the readings share with another instrument (the belt settling, seen by the encoder and
+  // both probes alike) is not an error of the mean and does not count.
+  double white_sem() const { return n > 1 ? std::sqrt(sum_diff_sq / (2.0 * (n - 1)) / n) : 0.0; }
 };
 
 }  // namespace
@@ -169,10 +176,11 @@ PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
   o.pose = {belt.mean(), tilt.mean(), rotation.mean()};
   o.v1 = v1.mean();
   o.v2 = v2.mean();
-  // The belt encoder's own uncertainty reaches each probe through v_i / V.
-  const double relative_belt = std::abs(o.pose.belt_speed_mps) > 1e-6 ? belt.sem() / std::abs(o.pose.belt_speed_mps) : 0.0;
-  o.sigma_v1 = std::hypot(v1.sem(), o.v1 * relative_belt);
-  o.sigma_v2 = std::hypot(v2.sem(), o.v2 * relative_belt);
+  // The probes' own noise; the belt encoder's (with its ripple) is common to both, and the fit
+  // carries it as such.
+  o.sigma_v1 = v1.white_sem();
+  o.sigma_v2 = v2.white_sem();
+  o.sigma_belt_mps = belt.sem();
   return c;
 }
 

@@ -46,7 +46,7 @@ nlohmann::json pose_json(const PoseCapture& c, const std::optional<nav::BenchPar
   const nav::BenchObservation& o = c.observation;
   nlohmann::json j{{"index", c.index}, {"phase", c.planned.phase}, {"speed_mps", o.pose.belt_speed_mps},
                    {"tilt_deg", o.pose.tilt_rad / kDeg}, {"rot_deg", o.pose.rotation_rad / kDeg}, {"v1", o.v1}, {"v2", o.v2},
-                   {"sigma_v1", o.sigma_v1}, {"sigma_v2", o.sigma_v2}, {"frames", c.frames}, {"flagged", c.flagged},
+                   {"sigma_v1", o.sigma_v1}, {"sigma_v2", o.sigma_v2}, {"sigma_belt_mps", o.sigma_belt_mps}, {"frames", c.frames}, {"flagged", c.flagged},
                    {"quality_min", c.quality_min}};
   if (fitted) {
     const nav::ProbeSpeeds p = nav::predict_bench(*fitted, o.pose);
@@ -136,7 +136,7 @@ nav::BenchFit fit_and_measure(const std::vector<PoseCapture>& captures, Phase& p
   const nav::BenchParameters& f = fit.parameters;
   double sum_sq = 0;
   for (const nav::ProbeSpeeds& r : fit.residuals) sum_sq += r.v1 * r.v1 + r.v2 * r.v2;
-  const Eigen::VectorXd crb = nav::bench_cramer_rao(obs, f);
+  const Eigen::VectorXd& crb = fit.bound;
   nlohmann::json poses = nlohmann::json::array();
   for (const PoseCapture& c : captures) poses.push_back(pose_json(c, f));
   p.data() = {{"dtheta1_deg", f.dtheta1 / kDeg}, {"dtheta2_deg", f.dtheta2 / kDeg}, {"scale", f.scale1},

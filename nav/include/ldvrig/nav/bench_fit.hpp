@@ -20,10 +20,15 @@
 
 namespace ldvrig::nav {
 
+// One pose. The probes' errors are their own (independent); the belt encoder's error is the
+// error of the speed both probes saw, so it moves both by v_i / V: common to the two, it cannot
+// reach their ratio, which carries the inclinations. The fit weighs each pose with that 2x2
+// covariance.
 struct BenchObservation {
   BenchPose pose;                  // as the encoders read it
   double v1 = 0.0, v2 = 0.0;       // mean line-of-sight speeds, m/s
-  double sigma_v1 = 1e-5, sigma_v2 = 1e-5;  // their standard errors
+  double sigma_v1 = 1e-5, sigma_v2 = 1e-5;  // their standard errors from the probes' noise
+  double sigma_belt_mps = 0.0;     // standard error of the encoder's mean belt speed
 };
 
 struct BenchParameters {
@@ -45,6 +50,7 @@ struct BenchFit {
   BenchParameters parameters;
   std::vector<std::string> names;  // of the fitted parameters, in the covariance's order
   Eigen::MatrixXd covariance;      // from the standard errors, inflated by chi2/dof when that exceeds 1
+  Eigen::VectorXd bound;           // the Cramer-Rao bound of these poses and standard errors (1-sigma, names' order)
   std::vector<ProbeSpeeds> residuals;  // measured - predicted, per observation
   double chi2 = 0.0;
   int dof = 0;

@@ -2,33 +2,43 @@
 // The paper's DGPS-aided Kalman calibration of the 2D LDV (sections 3 and 4), closed loop.
 //
 // States: the 12 INS errors of ins_error_model.hpp, then phi_mz, dtheta_1, dtheta_2, then the
-// optional LDV states (common scale factor; lever arm in b; output delay). Each LDV state is
-// the truth minus the value the filter currently assumes; after every update it is added to
-// the assumed value and reset (closed loop), like the INS errors.
+// optional LDV states (common scale factor; lever arm in b; output delay), then the position
+// error of the LDV's track (east, north, up). Each LDV state is the truth minus the value the
+// filter currently assumes; after every update it is added to the assumed value and reset
+// (closed loop), like the INS errors.
 //
-// Measurement, once per update interval (1 s, as in the paper), from the DGPS fixes at both
-// ends of the interval: the INS velocity minus the DGPS velocity (east, north; both as the
-// displacement over the interval divided by its length), the INS position minus the DGPS
-// position (east, north), and the LDV velocity in n minus the DGPS velocity (3 rows; the LDV
-// velocity is averaged over the same interval, so road jolts cancel). The DGPS velocity's noise
-// is common to the two velocity blocks and the position fix's to all: R carries these
-// correlations, so that the filter in effect compares the LDV with the INS.
+// The LDV's track: the LDV's velocity in n (with the INS attitude and the assumed parameters)
+// integrated from sample to sample, a dead reckoning beside the INS. Its error grows by the
+// integral of the LDV velocity's Jacobian rows times the states (the covariance carries that
+// integral, step by step), plus the probes' white noise integrated.
 //
-// Vertical channel: the state vector has no vertical states. The INS height and vertical
-// velocity follow the DGPS (height interpolated, vertical velocity from its slope over a
-// second), as a real system would slave them to its height reference; the LDV's vertical row
-// compares its height change over the interval with the DGPS's.
+// Measurement, once per update interval (1 s, as in the paper), from one DGPS fix: the INS
+// position minus the fix (east, north) and the track's position minus the same fix (east,
+// north, up). The fix's noise is white and common to both blocks, and R carries it once: the
+// filter in effect compares the LDV's track with the INS and both with the DGPS, and counts each
+// fix once. (A DGPS velocity formed from two fixes, as the paper does, shares each fix with the
+// next interval's; treated as independent, it made the dtheta sigmas 50 times too large.)
+//
+// Vertical channel: the INS has no vertical states. Its height and vertical velocity follow
+// the DGPS (height interpolated, vertical velocity from its slope over a second), as a real
+// system would slave them to its height reference; the track's up row compares the LDV's
+// height change with the DGPS's over the whole drive, which is what pins dtheta_1 - dtheta_2.
 //
 // With the smoother, every accepted update stores its correction, the gain of the backward pass
 // A_k = P+_k Phi' (P-_{k+1})^-1 and P+_k - A_k P-_{k+1} A_k'; after the drive the
 // Rauch-Tung-Striebel recursion runs back to the first update (the corrections fed back by the
 // closed loop are added back in on the way), giving the parameters as the whole drive sees them.
 //
-// A fix whose normalized innovation squared fails the chi-square gate is rejected and counted;
-// the next interval then starts from the last accepted fix (up to max_interval_s). During an
-// outage the INS runs free and the covariance grows; the first fix after it restarts the
-// intervals with a position-only update. An interval with an LDV dropout in it is updated without
-// the LDV rows: an average over part of the interval would not cancel the road's jolts.
+// A fix whose normalized innovation squared fails the chi-square gate with the track's rows is
+// tried again without them (counted in ldv_rows_rejected: what the LDV's model lacks, a lever arm
+// or a delay, builds up in the track), and the track starts afresh from the INS; a fix that fails
+// without them too is rejected and counted, and the next update spans from the last accepted one;
+// after 10 s of refused fixes the filter has lost the DGPS and restarts its position from a fix.
+// During an outage the INS and the track run free and the covariance grows; an update more than
+// max_interval_s after the last counts as an outage restart. Over invalid LDV samples the track
+// holds the last valid velocity (its covariance grows by what an acceleration of 2 m/s^2 would
+// move it); after a hold longer than max_ldv_hold_s the update is made without the track's rows
+// and the track starts afresh.
 #include <memory>
 #include <optional>
 #include <string>
@@ -45,12 +55,13 @@ struct CalibrationOptions {
   bool estimate_lever_arm = false;
   bool estimate_delay = false;
   double update_interval_s = 1.0;
-  double max_interval_s = 2.5;        // longest interval over which a DGPS velocity is formed
+  double max_interval_s = 2.5;        // an update farther than this from the last one counts as after an outage
   double covariance_interval_s = 0.1; // covariance propagation step
   double gate_sigma = 3.72;           // gate on NIS at the chi-square quantile of this normal sigma (p = 0.9999)
   double ldv_noise_mps = 0.003;       // per probe and sample
-  double ldv_model_sigma_mps = 0.002; // what the linear model of the LDV rows misses over an interval
-  double min_ldv_coverage = 0.98;     // share of an interval the valid LDV samples must span for its LDV rows
+  double ldv_rate_hz = 100.0;         // the LDV's sample rate (its noise integrates into the track)
+  double ldv_model_mps_rthz = 1e-4;   // what the linear model of the track misses, as velocity white noise
+  double max_ldv_hold_s = 0.2;        // longest run of invalid LDV samples the track bridges by holding its velocity
   ImuSpec imu;                        // process noise and bias priors
   double prior_phi_mz_deg = 1.0, prior_dtheta_deg = 2.0, prior_scale = 0.01, prior_lever_arm_m = 0.5,
          prior_delay_s = 0.05;
@@ -86,6 +97,8 @@ struct CalibrationResult {
   Vec3 sigma_gyro_bias = Vec3::Zero();
   Eigen::Vector2d sigma_accel_bias = Eigen::Vector2d::Zero();
   std::size_t updates = 0, rejected_fixes = 0, ldv_rows_skipped = 0, outage_restarts = 0;
+  std::size_t ldv_rows_rejected = 0;  // updates whose track rows the gate refused (made without them)
+  std::size_t restarts = 0;           // every fix refused for 10 s: restarted from the DGPS position
   std::size_t ldv_updates = 0;  // updates with the LDV's rows: none, and nothing of the LDV was measured
   // What the drive offered the filter: the maneuvers that make the parameters observable.
   double turned_deg = 0.0;          // sum of |heading changes| while moving

@@ -1,0 +1,49 @@
+// The calibration's sigmas against its actual errors on whole paper drives, at a size CI can run
+// (scripts/calibration_validation.py gives seeds 1-20: the RMS of error/sigma must lie in
+// [0.7, 1.4] for each parameter). Over 4 seeds x 3 parameters, an honest filter's RMS of
+// error/sigma lies in [0.51, 1.66] with probability 0.998 (chi-square, 12 degrees of freedom);
+// the filter that counted each DGPS fix twice had 0.12. And what matters to a user: dead
+// reckoning with the calibrated parameters is as good as with the true ones.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ldvrig/nav/dead_reckoning.hpp"
+#include "ldvrig/nav/drive_simulator.hpp"
+#include "ldvrig/nav/ldv_calibration.hpp"
+#include "test_util.hpp"
+
+using namespace ldvrig::nav;
+
+TEST(CalibrationConsistency, SigmasMatchTheErrorsAndDeadReckoningMatchesTheTruthsOnPaperDrives) {
+  double sum_sq = 0.0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    ldvrig::test::TempDir dir;
+    ScenarioConfig c = scenario_defaults("paper");
+    c.seed = seed;
+    DriveWriter w(dir.path());
+    simulate_drive(c, w);
+    w.close();
+    auto cal = std::make_shared<CalibrationResult>();
+    run_navigation(dir.path(), NavRunOptions{}, ldv_calibration_navigator(dir.path(), CalibrationOptions{}, cal));
+    const double errors[] = {cal->ldv.phi_mz - c.ldv.truth.phi_mz, cal->ldv.dtheta1 - c.ldv.truth.dtheta1,
+                             cal->ldv.dtheta2 - c.ldv.truth.dtheta2};
+    for (int k = 0; k < 3; ++k) {
+      const double z = errors[k] / cal->sigma_ldv[k];
+      EXPECT_LT(std::abs(z), 3.5) << "seed " << seed << " parameter " << k;
+      sum_sq += z * z;
+      ++n;
+    }
+    LdvInstallation calibrated, truth;
+    calibrated.errors = cal->ldv;
+    truth.errors = c.ldv.truth;
+    const NavRunResult with_cal = run_navigation(dir.path(), NavRunOptions{}, dead_reckoning_navigator(dir.path(), calibrated));
+    const NavRunResult with_truth = run_navigation(dir.path(), NavRunOptions{}, dead_reckoning_navigator(dir.path(), truth));
+    EXPECT_LT(with_cal.vs_truth->max_horizontal_m, with_truth.vs_truth->max_horizontal_m + 0.5) << "seed " << seed;
+    EXPECT_LT(with_cal.vs_truth->max_altitude_m, with_truth.vs_truth->max_altitude_m + 0.1) << "seed " << seed;
+  }
+  const double rms = std::sqrt(sum_sq / n);
+  EXPECT_GT(rms, 0.51);
+  EXPECT_LT(rms, 1.66);
+}
