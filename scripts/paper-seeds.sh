@@ -22,6 +22,8 @@ rows = [("pure INS, horizontal (Fig. 5)", "ins", "max_horizontal_error_truth_m",
         ("DR, design values, altitude (Fig. 7b)", "dr_design", "max_altitude_error_truth_m", (559,)),
         ("DR, calibrated, horizontal (Fig. 10a)", "dr_calibrated", "max_horizontal_error_truth_m", 5.5),
         ("DR, calibrated, altitude (Fig. 10b)", "dr_calibrated", "max_altitude_error_truth_m", 0.36),
+        ("DR, calibrated + IMU biases, horizontal", "dr_calibrated_imu_biases", "max_horizontal_error_truth_m", None),
+        ("DR, calibrated + IMU biases, altitude", "dr_calibrated_imu_biases", "max_altitude_error_truth_m", None),
         ("DR, true parameters, horizontal", "dr_true", "max_horizontal_error_truth_m", None),
         ("DR, true parameters, altitude", "dr_true", "max_altitude_error_truth_m", None)]
 fmt = lambda v: f"{v:.0f}" if v >= 100 else f"{v:.2f}"

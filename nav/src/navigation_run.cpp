@@ -1,8 +1,10 @@
 #include "ldvrig/nav/navigation_run.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "ldvrig/nav/drive_io.hpp"
+#include "ldvrig/nav/insmech.hpp"
 
 namespace ldvrig::nav {
 
@@ -44,12 +46,20 @@ NavRunResult run_navigation(const std::filesystem::path& dir, const NavRunOption
                             const std::function<void(double)>& progress) {
   const DriveReferences refs = load_references(dir);
   DriveReader<ImuSample> imu(dir);
+  double prev_t = std::numeric_limits<double>::quiet_NaN();
+  // The next sample, with the known biases taken out (the first sample has no interval: as read).
+  const auto next = [&](ImuSample& out) {
+    if (!imu.next(out)) return false;
+    if (o.imu_biases && !std::isnan(prev_t)) out = without_biases(out, o.imu_biases->gyro, o.imu_biases->accel, out.t - prev_t);
+    prev_t = out.t;
+    return true;
+  };
 
   // The static period: the start is the mean of its DGPS fixes (better than the first alone).
   std::vector<ImuSample> static_samples;
   ImuSample s;
   bool more = false;
-  while ((more = imu.next(s)) && s.t <= o.static_s) static_samples.push_back(s);
+  while ((more = next(s)) && s.t <= o.static_s) static_samples.push_back(s);
   if (static_samples.size() < 2 || static_samples.back().t < 0.9 * o.static_s)
     throw DriveFormatError((dir / "imu.csv").string() + ": the IMU data end before the static period of " +
                            std::to_string(o.static_s) + " s does");
@@ -88,7 +98,7 @@ NavRunResult run_navigation(const std::filesystem::path& dir, const NavRunOption
       next_progress += 0.01;
     }
     prev = cur;
-    more = imu.next(s);
+    more = next(s);
   }
   nav->finish();
   if (progress) progress(1.0);

@@ -56,8 +56,10 @@ nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem
 nlohmann::json run_calibration(const std::filesystem::path& drive, const std::filesystem::path& out,
                                std::optional<double> static_s, const GlobalOptions& global);
 
-// Dead reckoning with the design values (no calib) or the parameters of a calib.json.
+// Dead reckoning with the design values (no calib) or the parameters of a calib.json; with
+// imu_biases, the calib.json's IMU biases are taken out of the IMU's samples first.
 nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<std::filesystem::path>& calib,
-                      const std::filesystem::path& out, std::optional<double> static_s, const GlobalOptions& global);
+                      const std::filesystem::path& out, std::optional<double> static_s, const GlobalOptions& global,
+                      bool imu_biases = false);
 
 }  // namespace ldvrig::app

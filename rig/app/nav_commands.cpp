@@ -56,14 +56,20 @@ nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem
 }
 
 nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<std::filesystem::path>& calib,
-                      const std::filesystem::path& out, std::optional<double> static_s, const GlobalOptions& global) {
+                      const std::filesystem::path& out, std::optional<double> static_s, const GlobalOptions& global,
+                      bool imu_biases) {
   const rig::DriveInfo info = rig::read_drive_info(drive);
   nav::LdvInstallation params;
   params.theta_d = info.theta_d;
   if (calib) params = rig::read_calibration(*calib, info.theta_d);
+  nav::NavRunOptions options = run_options(info, static_s);
+  if (imu_biases) {
+    if (!calib) throw rig::InputError("--imu-biases takes the biases from --calib FILE: give the calib.json of `ldvrig calibrate`");
+    options.imu_biases = rig::read_imu_biases(*calib);
+  }
   nav::DrCounters counters;
   rig::ProgressBar bar("dr", !global.quiet);
-  const nav::NavRunResult r = nav::run_navigation(drive, run_options(info, static_s),
+  const nav::NavRunResult r = nav::run_navigation(drive, options,
                                                   nav::dead_reckoning_navigator(drive, params, &counters),
                                                   bar.reporter());
   bar.finish();
@@ -77,6 +83,12 @@ nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<st
   j["ldv"]["delay_s"] = params.delay_s;
   j["ldv"]["theta_d_deg"] = info.theta_d / kDeg;
   j["ldv"]["source"] = calib ? std::filesystem::absolute(*calib).string() : std::string("design values");
+  if (options.imu_biases) {
+    j["imu_biases"] = rig::imu_biases_json(*options.imu_biases);
+    j["imu_biases"]["source"] = std::filesystem::absolute(*calib).string();
+  } else {
+    j["imu_biases"] = "none: the alignment's own estimates";
+  }
   j["ldv_samples"] = counters.ldv_samples;
   j["ldv_invalid_samples"] = counters.ldv_invalid;
   return finish(j, r, out);
@@ -109,6 +121,7 @@ void add_dr_command(CLI::App& app, const GlobalOptions& global) {
     std::filesystem::path drive, out = "dr.json";
     std::optional<std::filesystem::path> calib;
     std::optional<double> static_s;
+    bool imu_biases = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -118,8 +131,15 @@ void add_dr_command(CLI::App& app, const GlobalOptions& global) {
       "max_horizontal_error_m, max_altitude_error_m, distance_m, and the same with _truth appended where\n"
       "the drive has truth) and its error time series as <stem>_errors.csv beside it.");
   add_drive_options(cmd, a->drive, a->out, a->static_s, "JSON summary to write");
-  cmd->add_option("--calib", a->calib, "calib.json with phi_mz_deg, dtheta1_deg, dtheta2_deg")->check(CLI::ExistingFile);
-  cmd->callback([a, &global] { print_summary("dr", run_dr(a->drive, a->calib, a->out, a->static_s, global), a->out); });
+  CLI::Option* calib = cmd->add_option("--calib", a->calib, "calib.json with phi_mz_deg, dtheta1_deg, dtheta2_deg")->check(CLI::ExistingFile);
+  cmd->add_flag("--imu-biases", a->imu_biases,
+                "Take the IMU's gyro and accelerometer biases that --calib's calibration estimated out of every sample, "
+                "before the alignment and the dead reckoning (for the drive they were estimated on, or a later one of the "
+                "same IMU): the alignment's heading and tilt then no longer carry them")
+      ->needs(calib);
+  cmd->callback([a, &global] {
+    print_summary("dr", run_dr(a->drive, a->calib, a->out, a->static_s, global, a->imu_biases), a->out);
+  });
 }
 
 }  // namespace ldvrig::app

@@ -33,6 +33,7 @@ void run_paper(const PaperArgs& a, const GlobalOptions& global) {
   const std::filesystem::path calib = a.out / "calib.json";
   const nlohmann::json cal = run_calibration(drive, calib, std::nullopt, global);
   const nlohmann::json dr_cal = run_dr(drive, calib, a.out / "dr_calibrated.json", std::nullopt, global);
+  const nlohmann::json dr_cal_biases = run_dr(drive, calib, a.out / "dr_calibrated_imu_biases.json", std::nullopt, global, true);
 
   std::optional<nlohmann::json> floor_ins, floor_dr;
   if (a.floor) {
@@ -63,6 +64,8 @@ void run_paper(const PaperArgs& a, const GlobalOptions& global) {
   row("DR, design values, altitude (Fig. 7b)", num(dr_design, "max_altitude_error_m"), num(dr_design, "max_altitude_error_truth_m"), "559");
   row("DR, calibrated, horizontal (Fig. 10a)", num(dr_cal, "max_horizontal_error_m"), num(dr_cal, "max_horizontal_error_truth_m"), "5.5");
   row("DR, calibrated, altitude (Fig. 10b)", num(dr_cal, "max_altitude_error_m"), num(dr_cal, "max_altitude_error_truth_m"), "0.36");
+  row("DR, calibrated + IMU biases, horizontal", num(dr_cal_biases, "max_horizontal_error_m"), num(dr_cal_biases, "max_horizontal_error_truth_m"), "-");
+  row("DR, calibrated + IMU biases, altitude", num(dr_cal_biases, "max_altitude_error_m"), num(dr_cal_biases, "max_altitude_error_truth_m"), "-");
   row("DR, true parameters, horizontal (floor)", num(dr_true, "max_horizontal_error_m"), num(dr_true, "max_horizontal_error_truth_m"), "-");
   row("DR, true parameters, altitude (floor)", num(dr_true, "max_altitude_error_m"), num(dr_true, "max_altitude_error_truth_m"), "-");
   fmt::print("\n{:<12} {:>14} {:>14} {:>12}   (Fig. 8; the truth is the paper's result)\n", "calibration", "estimate [deg]", "error [deg]", "sigma [deg]");
@@ -83,7 +86,8 @@ void add_paper_command(CLI::App& app, const GlobalOptions& global) {
       "Reproduce the paper's experiment on a simulated drive and print its figures: simulate the paper\n"
       "scenario, then pure INS, DR with the design values, the Kalman calibration, DR with the calibrated\n"
       "and with the true LDV parameters. Writes OUT/drive/, OUT/ins.json, OUT/dr_design.json, OUT/calib.json\n"
-      "(with _convergence.csv), OUT/dr_calibrated.json, OUT/dr_true.json (each DR and INS with _errors.csv).");
+      "(with _convergence.csv), OUT/dr_calibrated.json, OUT/dr_calibrated_imu_biases.json (the calibration's IMU\n"
+      "biases taken out too), OUT/dr_true.json (each DR and INS with _errors.csv).");
   cmd->add_option("--seed", a->seed, "Random seed")->capture_default_str();
   cmd->add_option("--scenario", a->scenario, "The paper's route, or the same drive along the straighter 'long' road")
       ->check(CLI::IsMember({"paper", "long"}))->capture_default_str();

@@ -3,7 +3,8 @@
 // [0.7, 1.4] for each parameter). Over 4 seeds x 3 parameters, an honest filter's RMS of
 // error/sigma lies in [0.51, 1.66] with probability 0.998 (chi-square, 12 degrees of freedom);
 // the filter that counted each DGPS fix twice had 0.12. And what matters to a user: dead
-// reckoning with the calibrated parameters is as good as with the true ones.
+// reckoning with the calibrated parameters is as good as with the true ones, and with the
+// calibrated IMU biases too, better than the alignment alone allows.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -42,6 +43,14 @@ TEST(CalibrationConsistency, SigmasMatchTheErrorsAndDeadReckoningMatchesTheTruth
     const NavRunResult with_truth = run_navigation(dir.path(), NavRunOptions{}, dead_reckoning_navigator(dir.path(), truth));
     EXPECT_LT(with_cal.vs_truth->max_horizontal_m, with_truth.vs_truth->max_horizontal_m + 0.5) << "seed " << seed;
     EXPECT_LT(with_cal.vs_truth->max_altitude_m, with_truth.vs_truth->max_altitude_m + 0.1) << "seed " << seed;
+    // Past the alignment's floor: with the IMU biases it estimated taken out first, the alignment's
+    // heading and tilt carry only the angle random walk (0.0005 deg/sqrt(h): 8e-5 rad of heading
+    // after 13 min, which the Earth's rate turns into tilt over the drive, about 0.3 m of height).
+    NavRunOptions without_biases;
+    without_biases.imu_biases = ImuBiases{cal->gyro_bias, cal->accel_bias};
+    const NavRunResult past_floor = run_navigation(dir.path(), without_biases, dead_reckoning_navigator(dir.path(), calibrated));
+    EXPECT_LT(past_floor.vs_truth->max_horizontal_m, 2.5) << "seed " << seed;
+    EXPECT_LT(past_floor.vs_truth->max_altitude_m, 0.4) << "seed " << seed;
   }
   const double rms = std::sqrt(sum_sq / n);
   EXPECT_GT(rms, 0.51);

@@ -161,6 +161,29 @@ TEST_F(Cli, CalibrateWritesTheKeysAndTheConvergenceSeries) {
   const Result dr = run_ldvrig("-q dr " + drive().string() + " --calib " + calib.string() + " --out " +
                                (scratch_.path() / "dr.json").string(), scratch_.path());
   EXPECT_EQ(dr.exit_code, 0) << dr.err;
+  EXPECT_EQ(json_at(scratch_.path() / "dr.json")["imu_biases"], "none: the alignment's own estimates");
+}
+
+TEST_F(Cli, DrTakesTheCalibratedImuBiasesOutWhenAsked) {
+  const auto calib = scratch_.path() / "calib.json";
+  ASSERT_EQ(run_ldvrig("-q calibrate " + drive().string() + " --out " + calib.string(), scratch_.path()).exit_code, 0);
+  const auto out = scratch_.path() / "dr.json";
+  const Result r = run_ldvrig("-q dr " + drive().string() + " --calib " + calib.string() + " --imu-biases --out " + out.string(),
+                              scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json used = json_at(out)["imu_biases"], estimated = json_at(calib)["gyro_bias_deg_h"];
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(used["gyro_bias_deg_h"][k].get<double>(), estimated[k].get<double>(), 1e-9);
+  EXPECT_THAT(used["source"].get<std::string>(), HasSubstr("calib.json"));
+
+  // The biases come from a calibration: without --calib, or from a file without them, nothing runs.
+  Result e = run_ldvrig("-q dr " + drive().string() + " --imu-biases", scratch_.path());
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_THAT(e.err, HasSubstr("--calib"));
+  const auto bare = scratch_.path() / "bare.json";
+  std::ofstream(bare) << R"({"phi_mz_deg": -0.28691, "dtheta1_deg": -1.21587, "dtheta2_deg": 0.01007, "gyro_bias_deg_h": [0.003, 1e9, 0]})";
+  e = run_ldvrig("-q dr " + drive().string() + " --calib " + bare.string() + " --imu-biases", scratch_.path());
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_THAT(e.err, HasSubstr("bare.json: key 'gyro_bias_deg_h' has 1000000000.0: each must be -100 .. 100 deg/h"));
 }
 
 TEST_F(Cli, CalibrateWarnsWhenTheDriveHasNoManeuvers) {

@@ -14,7 +14,22 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // What a mounted LDV can be off by, and beyond which a file is wrong rather than the LDV.
 constexpr double kMaxAngleErrorDeg = 10.0, kMaxScaleError = 0.1, kMaxLeverArmM = 10.0, kMaxDelayS = 1.0;
 constexpr int kDriveFormatVersion = 1;
+// An IMU whose biases are beyond these is broken, not biased.
+constexpr double kMaxGyroBiasDegH = 100.0, kMaxAccelBiasUg = 10000.0;
+constexpr double kUg = 9.80665e-6;
 
+// A key that holds three numbers, each within +-max (in unit).
+nav::Vec3 vector3_in(const nlohmann::json& j, const char* key, double max, const std::filesystem::path& path, const char* unit,
+                     const char* meaning) {
+  if (!j.contains(key)) throw InputError(fmt::format("{}: key '{}' is missing ({})", path.string(), key, meaning));
+  const nlohmann::json& l = j[key];
+  if (!l.is_array() || l.size() != 3 || !l[0].is_number() || !l[1].is_number() || !l[2].is_number())
+    throw InputError(fmt::format("{}: key '{}' must be an array of 3 numbers ({})", path.string(), key, meaning));
+  for (const auto& x : l)
+    if (!(std::abs(x.get<double>()) <= max))
+      throw InputError(fmt::format("{}: key '{}' has {}: each must be -{:g} .. {:g} {}", path.string(), key, x.dump(), max, max, unit));
+  return {l[0].get<double>(), l[1].get<double>(), l[2].get<double>()};
+}
 
 nlohmann::json vec_json(const nav::Vec3& v, double scale) { return {v.x() * scale, v.y() * scale, v.z() * scale}; }
 }  // namespace
@@ -94,18 +109,22 @@ nav::LdvInstallation read_calibration(const std::filesystem::path& path, double 
   e.dtheta1 = number_in(j, "dtheta1_deg", std::nullopt, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, path, " deg") * kDeg;
   e.dtheta2 = number_in(j, "dtheta2_deg", std::nullopt, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, path, " deg") * kDeg;
   e.scale = number_in(j, "scale", 0.0, -kMaxScaleError, kMaxScaleError, path);
-  if (j.contains("lever_arm_m")) {
-    const nlohmann::json& l = j["lever_arm_m"];
-    if (!l.is_array() || l.size() != 3 || !l[0].is_number() || !l[1].is_number() || !l[2].is_number())
-      throw InputError(path.string() + ": key 'lever_arm_m' must be an array of 3 numbers (x, y, z in m)");
-    for (const auto& x : l)
-      if (!(std::abs(x.get<double>()) <= kMaxLeverArmM))
-        throw InputError(fmt::format("{}: key 'lever_arm_m' has {}: each must be -{:g} .. {:g} m", path.string(), x.dump(), kMaxLeverArmM,
-                                     kMaxLeverArmM));
-    ldv.lever_arm_b = nav::Vec3(l[0].get<double>(), l[1].get<double>(), l[2].get<double>());
-  }
+  if (j.contains("lever_arm_m")) ldv.lever_arm_b = vector3_in(j, "lever_arm_m", kMaxLeverArmM, path, "m", "x, y, z in m");
   ldv.delay_s = number_in(j, "delay_s", 0.0, -kMaxDelayS, kMaxDelayS, path, " s");
   return ldv;
+}
+
+nlohmann::json imu_biases_json(const nav::ImuBiases& b) {
+  return {{"gyro_bias_deg_h", vec_json(b.gyro, 3600.0 / kDeg)}, {"accel_bias_ug", vec_json(b.accel, 1.0 / kUg)}};
+}
+
+nav::ImuBiases read_imu_biases(const std::filesystem::path& path) {
+  const nlohmann::json j = read_json_object(path);
+  const char* why = "x, y, z in b; `ldvrig calibrate` writes it";
+  nav::ImuBiases b;
+  b.gyro = vector3_in(j, "gyro_bias_deg_h", kMaxGyroBiasDegH, path, "deg/h", why) * (kDeg / 3600.0);
+  b.accel = vector3_in(j, "accel_bias_ug", kMaxAccelBiasUg, path, "ug", why) * kUg;
+  return b;
 }
 
 }  // namespace ldvrig::rig

@@ -19,8 +19,16 @@ struct DriveReferences {
 };
 DriveReferences load_references(const std::filesystem::path& drive_dir);
 
+// IMU biases known beforehand (a calibration of this drive, or of an earlier one of the same IMU):
+// taken out of every sample before the alignment and the navigator see it.
+struct ImuBiases {
+  Vec3 gyro = Vec3::Zero();   // rad/s, b
+  Vec3 accel = Vec3::Zero();  // m/s^2, b
+};
+
 struct NavRunOptions {
   double static_s = 780.0;
+  std::optional<ImuBiases> imu_biases;
   AlignmentOptions alignment;
   double series_interval_s = 1.0;  // spacing of the error time series
 };

@@ -9,6 +9,7 @@
 
 #include "ldvrig/nav/drive_simulator.hpp"
 #include "ldvrig/nav/ldv_installation.hpp"
+#include "ldvrig/nav/navigation_run.hpp"
 
 namespace ldvrig::rig {
 
@@ -27,5 +28,8 @@ DriveInfo read_drive_info(const std::filesystem::path& drive_dir);
 // calib.json: phi_mz_deg, dtheta1_deg, dtheta2_deg; optionally scale, lever_arm_m, delay_s.
 nav::LdvInstallation read_calibration(const std::filesystem::path& path, double theta_d);
 nlohmann::json calibration_json(const nav::LdvErrors& e);
+// calib.json's IMU biases as the calibration estimated them: gyro_bias_deg_h, accel_bias_ug.
+nav::ImuBiases read_imu_biases(const std::filesystem::path& path);
+nlohmann::json imu_biases_json(const nav::ImuBiases& biases);  // the same keys
 
 }  // namespace ldvrig::rig
