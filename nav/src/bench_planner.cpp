@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 
 namespace ldvrig::nav {
@@ -17,14 +16,10 @@ double trapezoid_s(double distance, double v, double a) {
   return distance < ramp ? 2.0 * std::sqrt(distance / a) : distance / v + v / a;
 }
 
-// The encoder's mean over a dwell: its white noise averaged, and its ripple's mean over the dwell
-// (RMS over the ripple's phase: A / sqrt(2) |sinc(pi f T)|).
+// The encoder's mean over a dwell: its white noise averaged (the belt's ripple is the belt's,
+// seen by the probes too).
 double belt_speed_sigma(const PlanPose& p, const BenchDynamics& d) {
-  const double readings = std::max(1.0, p.dwell_s * d.encoder_rate_hz);
-  const double x = std::numbers::pi * d.belt_ripple_hz * p.dwell_s;
-  const double sinc = x > 0.0 ? std::sin(x) / x : 1.0;
-  const double ripple = d.belt_ripple_fraction * std::abs(p.pose.belt_speed_mps) / std::sqrt(2.0) * std::abs(sinc);
-  return std::hypot(d.belt_encoder_noise_mps / std::sqrt(readings), ripple);
+  return d.belt_encoder_noise_mps / std::sqrt(std::max(1.0, p.dwell_s * d.encoder_rate_hz));
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ fixtures::LdvDut emulated_dut(const SimulatedDut& d) {
   dut.dtheta2_rad = d.dtheta2_deg * kDeg;
   dut.scale = d.scale;
   dut.latency_s = d.latency_ms * 1e-3;
+  dut.noise_seed = d.noise_seed;
   return dut;
 }
 
@@ -34,6 +35,8 @@ void add_simulated_dut_options(CLI::App* cmd, SimulatedDut& d) {
   cmd->add_option("--sim-dut-dtheta2-deg", d.dtheta2_deg, "--sim: the DUT's true theta_2 - theta_d")->capture_default_str();
   cmd->add_option("--sim-dut-scale", d.scale, "--sim: the DUT's true scale error")->capture_default_str();
   cmd->add_option("--sim-dut-latency-ms", d.latency_ms, "--sim: the DUT's output latency")->capture_default_str();
+  cmd->add_option("--sim-dut-noise-seed", d.noise_seed, "--sim: the seed of the DUT's probe noise (another seed, another unit)")
+      ->capture_default_str();
   cmd->add_option("--sim-fixture-yaw-deg", d.fixture_yaw_deg, "--sim: the fixture's yaw zero offset")->capture_default_str();
   cmd->add_option("--sim-dut-serial", d.serial, "--sim: the DUT's serial number (1..16 printable ASCII characters, as the protocol's field)")
       ->capture_default_str()

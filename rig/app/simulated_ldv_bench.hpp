@@ -17,6 +17,7 @@ struct SimulatedDut {
   double fixture_yaw_deg = 0.25;  // the rotation encoder's zero against the belt
   double latency_ms = 2.0;
   std::string serial = "LDV-SIM-0001";
+  std::uint64_t noise_seed = 7;
 };
 
 class SimulatedLdvBench {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 
@@ -90,6 +91,75 @@ TEST(BenchFit, TheCramerRaoBoundIsTheFitsSigmaWhenTheNoiseIsAsStated) {
   // Equal unless chi2/dof > 1 inflated the fit's (then by at most its square root).
   EXPECT_NEAR(fit.sigma("dtheta1") / crb[0], std::sqrt(std::max(1.0, fit.chi2 / fit.dof)), 0.05);
   EXPECT_LT(crb[0], 0.001 * kDeg);
+}
+
+namespace {
+// A pose as the bench measures it: the encoder reads the belt with an error that both probes
+// share (they see the true belt), each probe adds its own noise.
+struct BenchNoise {
+  double probe = 6e-6, belt = 3e-5;  // standard errors of a 1-s dwell: the simulated bench's probes, a coarse encoder
+};
+std::vector<BenchObservation> observe_with_belt_error(const std::vector<BenchPose>& plan, const BenchParameters& truth,
+                                                      const BenchNoise& n, std::mt19937_64& rng) {
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::vector<BenchObservation> obs;
+  for (const BenchPose& p : plan) {
+    const ProbeSpeeds s = predict_bench(truth, p);
+    BenchPose read = p;
+    read.belt_speed_mps += n.belt * unit(rng);
+    obs.push_back({read, s.v1 + n.probe * unit(rng), s.v2 + n.probe * unit(rng), n.probe, n.probe, n.belt});
+  }
+  return obs;
+}
+
+struct Consistency {
+  double rms_z = 0.0;       // RMS of error / sigma over dtheta1 and dtheta2
+  double efficiency = 0.0;  // mean bound^2 / mean error^2
+};
+// Over many DUTs of varied parameters; weigh() may replace what the fit is told of the noise.
+Consistency fit_many_duts(const std::function<void(BenchObservation&)>& weigh) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> angle(-1.0 * kDeg, 1.0 * kDeg), scale(-0.003, 0.003), yaw(-0.5 * kDeg, 0.5 * kDeg);
+  double z2 = 0.0, e2 = 0.0, b2 = 0.0;
+  int n = 0;
+  for (int dut = 0; dut < 500; ++dut) {
+    const double common_scale = scale(rng);
+    const BenchParameters truth{angle(rng), angle(rng), common_scale, common_scale, yaw(rng)};
+    std::vector<BenchObservation> obs = observe_with_belt_error(fat_like_plan(), truth, BenchNoise{}, rng);
+    std::vector<BenchObservation> told = obs;
+    for (BenchObservation& o : told) weigh(o);
+    const BenchFit fit = fit_bench(told);
+    const Eigen::VectorXd bound = bench_cramer_rao(obs, truth);  // with the noise as it is
+    const double errors[] = {fit.parameters.dtheta1 - truth.dtheta1, fit.parameters.dtheta2 - truth.dtheta2};
+    const char* names[] = {"dtheta1", "dtheta2"};
+    for (int k = 0; k < 2; ++k) {
+      z2 += std::pow(errors[k] / fit.sigma(names[k]), 2);
+      e2 += errors[k] * errors[k];
+      b2 += bound[k] * bound[k];
+      ++n;
+    }
+  }
+  return {std::sqrt(z2 / n), b2 / e2};
+}
+}  // namespace
+
+// The targets over 30 DUTs on the bench (scripts/bench_fit_validation.py): RMS of
+// error/sigma in [0.8, 1.25] and an efficiency of at least 0.9. Here over 500 DUTs of the bench's
+// noise model, so that the figures are sharp (to about 3 %) and the bounds can be tighter.
+TEST(BenchFit, ABeltErrorCommonToBothProbesLeavesTheSigmasHonestAndTheFitEfficient) {
+  const Consistency c = fit_many_duts([](BenchObservation&) {});
+  EXPECT_GT(c.rms_z, 0.85);  // below 1 by the inflation when chi2/dof > 1 (half the fits)
+  EXPECT_LT(c.rms_z, 1.1);
+  EXPECT_GT(c.efficiency, 0.9);
+  // The weighting this replaced: the belt's error folded into each probe's as if independent.
+  const Consistency old = fit_many_duts([](BenchObservation& o) {
+    const double relative = o.sigma_belt_mps / std::abs(o.pose.belt_speed_mps);
+    o.sigma_v1 = std::hypot(o.sigma_v1, o.v1 * relative);
+    o.sigma_v2 = std::hypot(o.sigma_v2, o.v2 * relative);
+    o.sigma_belt_mps = 0.0;
+  });
+  EXPECT_LT(old.rms_z, 0.8);       // its sigmas were pessimistic
+  EXPECT_LT(old.efficiency, 0.9);  // and it threw information away
 }
 
 TEST(BenchFit, APlanWithoutRotationCannotDetermineTheYawOffset) {

@@ -176,11 +176,12 @@ PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
   o.pose = {belt.mean(), tilt.mean(), rotation.mean()};
   o.v1 = v1.mean();
   o.v2 = v2.mean();
-  // The probes' own noise; the belt encoder's (with its ripple) is common to both, and the fit
-  // carries it as such.
+  // The probes' own noise, and the encoder's: the belt's ripple and settling move the encoder and
+  // both probes alike and are no error of the pose. The encoder's error is common to both
+  // probes, and the fit carries it as such.
   o.sigma_v1 = v1.white_sem();
   o.sigma_v2 = v2.white_sem();
-  o.sigma_belt_mps = belt.sem();
+  o.sigma_belt_mps = belt.white_sem();
   return c;
 }
 

@@ -25,8 +25,6 @@ struct BenchDynamics {
   double rate_hz = 1000.0;
   double belt_encoder_noise_mps = 2e-5;  // of one encoder reading
   double encoder_rate_hz = 250.0;        // readings a second during a dwell
-  double belt_ripple_fraction = 0.001;   // the encoder's periodic error, of the speed
-  double belt_ripple_hz = 3.0;
 };
 
 // Seconds from one pose to the next: the slower of the two axes' trapezoids (plus settling) and
@@ -34,7 +32,7 @@ struct BenchDynamics {
 double transition_time(const BenchPose& from, const BenchPose& to, const BenchDynamics& d);
 double plan_time(const std::vector<PlanPose>& plan, const BenchDynamics& d);  // from rest at 0, 0, 0
 // The observations a plan would give: each pose's standard errors from the probe noise and dwell,
-// and its belt speed's from the encoder's noise and what its ripple leaves in a dwell's mean.
+// and its belt speed's from the encoder's.
 std::vector<BenchObservation> expected_observations(const std::vector<PlanPose>& plan, const BenchParameters& at,
                                                     const BenchDynamics& d);
 
