@@ -15,6 +15,7 @@ add_library(ldvrig_nav
   src/imu_synthesis.cpp
   src/ins_error_model.cpp
   src/insmech.cpp
+  src/integrated_navigation.cpp
   src/ldv_calibration.cpp
   src/ldv_installation.cpp
   src/ldv_model.cpp

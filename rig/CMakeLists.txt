@@ -22,6 +22,7 @@ add_executable(ldvrig
   app/main.cpp
   app/modbus_command.cpp
   app/nav_commands.cpp
+  app/navigate_command.cpp
   app/paper_command.cpp
   app/plan_command.cpp
   app/procedure_commands.cpp

@@ -9,6 +9,7 @@ add_executable(nav_tests
   nav/earth_test.cpp
   nav/ins_error_model_test.cpp
   nav/insmech_test.cpp
+  nav/integrated_navigation_test.cpp
   nav/ldv_calibration_test.cpp
   nav/ldv_installation_test.cpp
   nav/ldv_model_test.cpp

@@ -114,6 +114,7 @@ class LdvCalibrationFilter final : public Navigator {
     do has_ldv_ = ldv_reader_.next(next_ldv_);
     while (has_ldv_ && next_ldv_.t < a.state.t - 1e-6);
     assumed_.theta_d = o.theta_d;
+    if (o.fixed_ldv) assumed_ = *o.fixed_ldv;
     init_covariance(a);
     track_.anchor = a.state.pos;
     track_.h_step = MatX::Zero(3, layout_.n);
@@ -121,9 +122,10 @@ class LdvCalibrationFilter final : public Navigator {
     if (o_.smoother) transition_since_update_ = MatX::Identity(layout_.n, layout_.n);
     while (next_fix_ < fixes_.size() && fixes_[next_fix_].t <= a.state.t + 1e-6) ++next_fix_;
     publish();
+    output_ = ins_.state();
   }
 
-  const NavState& state() const override { return ins_.state(); }
+  const NavState& state() const override { return o_.report_track ? output_ : ins_.state(); }
 
   void update(const ImuSample& raw) override {
     const double dt = raw.t - ins_.state().t;
@@ -143,7 +145,14 @@ class LdvCalibrationFilter final : public Navigator {
       const GnssFix& fix = fixes_[next_fix_++];
       if (fix.t >= last_update_t_ + o_.update_interval_s - 0.5 * dt) dgps_update(fix);
     }
+    // No fix this interval and none due: an outage.
+    const bool fix_due = next_fix_ < fixes_.size() && fixes_[next_fix_].t <= st.t + o_.max_interval_s;
+    if (o_.bridge_outages && !fix_due && st.t >= last_update_t_ + o_.update_interval_s - 0.5 * dt) bridge_update(st.t);
     prev_sample_ = s;
+    if (o_.report_track) {
+      output_ = ins_.state();
+      output_.pos = track_.position();
+    }
   }
 
  private:
@@ -156,8 +165,10 @@ class LdvCalibrationFilter final : public Navigator {
     for (int i = 0; i < 10; ++i)
       for (int j = 0; j < 10; ++j) P_(to[i], to[j]) = a.covariance(from[i], from[j]);
     P_(kPosition, kPosition) = P_(kPosition + 1, kPosition + 1) = 0.05 * 0.05;
-    P_(layout_.phi_mz, layout_.phi_mz) = std::pow(o_.prior_phi_mz_deg * kDeg, 2);
-    P_(layout_.dtheta, layout_.dtheta) = P_(layout_.dtheta + 1, layout_.dtheta + 1) = std::pow(o_.prior_dtheta_deg * kDeg, 2);
+    // Known parameters have no variance: no update moves them.
+    const double known = o_.fixed_ldv ? 0.0 : 1.0;
+    P_(layout_.phi_mz, layout_.phi_mz) = known * std::pow(o_.prior_phi_mz_deg * kDeg, 2);
+    P_(layout_.dtheta, layout_.dtheta) = P_(layout_.dtheta + 1, layout_.dtheta + 1) = known * std::pow(o_.prior_dtheta_deg * kDeg, 2);
     if (layout_.scale >= 0) P_(layout_.scale, layout_.scale) = o_.prior_scale * o_.prior_scale;
     if (layout_.lever_arm >= 0)
       P_.block(layout_.lever_arm, layout_.lever_arm, 3, 3).diagonal().setConstant(o_.prior_lever_arm_m * o_.prior_lever_arm_m);
@@ -345,17 +356,43 @@ class LdvCalibrationFilter final : public Navigator {
         if (k < 2) R(ip + k, il + k) = R(il + k, ip + k) = sg[k];
       }
     }
+    if (!update_with(H, z, R, fix.t, with_ldv)) {
+      if (!with_ldv) ++result_->rejected_fixes;
+      return false;
+    }
+    return true;
+  }
 
+  // During a DGPS outage (navigation only): the INS and the LDV's track are at one point, so their
+  // difference is measured with almost no noise. It keeps the INS's velocity, and with it its
+  // attitude (the transport rate carries a velocity error into the attitude), as good as the
+  // LDV's, and the track, which takes its attitude from the INS, with it.
+  void bridge_update(double t) {
+    if (!(track_.has_prev && track_.longest_hold <= o_.max_ldv_hold_s)) return;
+    MatX H = MatX::Zero(2, layout_.n);
+    const VecX z = enu_offset(track_.position(), ins_.state().pos).head<2>();
+    for (int k = 0; k < 2; ++k) {
+      H(k, kPosition + k) = 1.0;
+      H(k, layout_.track + k) = -1.0;
+    }
+    const MatX R = MatX::Identity(2, 2) * (2.0 * kTrackModelVar);
+    P_.block<3, 3>(layout_.track, layout_.track).diagonal().array() += track_.hold_variance;
+    track_.hold_variance = 0.0;
+    if (update_with(H, z, R, t, true)) ++result_->bridge_updates;
+  }
+
+  // One Kalman update, gated on the normalized innovation squared; false when the gate refuses it.
+  bool update_with(const MatX& H, const VecX& z, const MatX& R, double t, bool reanchor_track) {
+    const int rows = static_cast<int>(z.size());
     const MatX PHt = P_ * H.transpose();
     const MatX S = H * PHt + R;
     const Eigen::LLT<MatX> llt(S);
     const double nis = z.dot(llt.solve(z));
     CalibrationEpoch epoch;
-    epoch.t = fix.t;
+    epoch.t = t;
     epoch.nis = nis;
     epoch.rows = rows;
     if (nis > chi_square_quantile(rows, o_.gate_sigma)) {
-      if (!with_ldv) ++result_->rejected_fixes;
       epoch.accepted = false;
       record(epoch);
       return false;
@@ -374,11 +411,11 @@ class LdvCalibrationFilter final : public Navigator {
       transition_since_update_.setIdentity();
     }
     ++result_->updates;
-    if (with_ldv) {
+    if (reanchor_track) {
       ++result_->ldv_updates;
       track_.reanchor(track_.position());
     }
-    last_update_t_ = fix.t;
+    last_update_t_ = t;
     record(epoch);
     return true;
   }
@@ -439,6 +476,7 @@ class LdvCalibrationFilter final : public Navigator {
 
   Vec3 gyro_bias_, accel_bias_;
   LdvInstallation assumed_;
+  NavState output_;  // with report_track: the INS state at the track's position
   MatX P_;
 
   double maneuver_t_ = 0.0, maneuver_yaw_ = 0.0, maneuver_speed_ = 0.0;

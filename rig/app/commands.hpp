@@ -8,7 +8,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "ldvrig/nav/navigation_run.hpp"
 #include "ldvrig/nav/scenario.hpp"
+#include "ldvrig/rig/nav_files/drive_metadata.hpp"
 
 namespace ldvrig::app {
 
@@ -36,6 +38,7 @@ void add_fat_command(CLI::App& app, const GlobalOptions& global);
 void add_checkout_command(CLI::App& app, const GlobalOptions& global);
 void add_results_command(CLI::App& app, const GlobalOptions& global);
 void add_plan_command(CLI::App& app, const GlobalOptions& global);
+void add_navigate_command(CLI::App& app, const GlobalOptions& global);
 
 // Where results go unless --db says otherwise: $XDG_DATA_HOME/ldvrig/results.db (~/.local/share/...).
 std::filesystem::path default_results_db();
@@ -48,6 +51,14 @@ struct ProcedureOutcome {
 // Writes a simulated drive folder (CSV files and drive.json); returns drive.json's content.
 nlohmann::json run_sim_drive(const nav::ScenarioConfig& config, const std::filesystem::path& out,
                              const GlobalOptions& global);
+// What every navigation run over a drive shares: its options from drive.json (or --static-s), and
+// its output (out as JSON, the error series beside it) with the one-line summary.
+nav::NavRunOptions run_options(const rig::DriveInfo& info, std::optional<double> static_s);
+nlohmann::json finish_nav_output(nlohmann::json j, const nav::NavRunResult& r, const std::filesystem::path& out);
+void print_nav_summary(const char* what, const nlohmann::json& j, const std::filesystem::path& out);
+// START_S:DURATION_S, as --gnss-outage and --outage take it; the error names the option.
+nav::GnssOutage parse_outage(const std::string& text, const std::string& option);
+
 // Pure INS over a drive; writes out (JSON) and its error series; returns the JSON.
 nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem::path& out,
                        std::optional<double> static_s, const GlobalOptions& global);

@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
   ldvrig::app::add_checkout_command(app, global);
   ldvrig::app::add_results_command(app, global);
   ldvrig::app::add_plan_command(app, global);
+  ldvrig::app::add_navigate_command(app, global);
 
   ldvrig::rig::install_interrupt_handlers();
   try {

@@ -15,6 +15,7 @@ namespace ldvrig::app {
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
+}  // namespace
 
 nav::NavRunOptions run_options(const rig::DriveInfo& info, std::optional<double> static_s) {
   nav::NavRunOptions o;
@@ -22,7 +23,7 @@ nav::NavRunOptions run_options(const rig::DriveInfo& info, std::optional<double>
   return o;
 }
 
-nlohmann::json finish(nlohmann::json j, const nav::NavRunResult& r, const std::filesystem::path& out) {
+nlohmann::json finish_nav_output(nlohmann::json j, const nav::NavRunResult& r, const std::filesystem::path& out) {
   const std::filesystem::path csv = rig::series_path_for(out);
   j["series_csv"] = csv.filename().string();
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
@@ -31,7 +32,7 @@ nlohmann::json finish(nlohmann::json j, const nav::NavRunResult& r, const std::f
   return j;
 }
 
-void print_summary(const char* what, const nlohmann::json& j, const std::filesystem::path& out) {
+void print_nav_summary(const char* what, const nlohmann::json& j, const std::filesystem::path& out) {
   fmt::print("{}: max horizontal error {:.2f} m, max altitude error {:.2f} m (against DGPS) over {:.1f} km",
              what, j["max_horizontal_error_m"].get<double>(), j["max_altitude_error_m"].get<double>(),
              j["distance_m"].get<double>() / 1000.0);
@@ -40,7 +41,17 @@ void print_summary(const char* what, const nlohmann::json& j, const std::filesys
                j["max_altitude_error_truth_m"].get<double>());
   fmt::print("\n  wrote {} and {}\n", out.string(), j["series_csv"].get<std::string>());
 }
-}  // namespace
+
+nav::GnssOutage parse_outage(const std::string& s, const std::string& option) {
+  const std::size_t colon = s.find(':');
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument(s);
+    const nav::GnssOutage o{std::stod(s.substr(0, colon)), std::stod(s.substr(colon + 1))};
+    if (std::isfinite(o.start_s) && std::isfinite(o.duration_s) && o.start_s >= 0.0 && o.duration_s > 0.0) return o;
+  } catch (const std::exception&) {
+  }
+  throw std::invalid_argument(option + " '" + s + "': expected START_S:DURATION_S (seconds of the drive, duration above 0), e.g. 1800:300");
+}
 
 nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem::path& out, std::optional<double> static_s,
                        const GlobalOptions& global) {
@@ -52,7 +63,7 @@ nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem
   nlohmann::json j = rig::nav_run_json(r, drive);
   j["command"] = "ins";
   j["vertical_channel"] = "height and vertical velocity from the truth where the drive has it, else from DGPS";
-  return finish(j, r, out);
+  return finish_nav_output(j, r, out);
 }
 
 nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<std::filesystem::path>& calib,
@@ -91,7 +102,7 @@ nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<st
   }
   j["ldv_samples"] = counters.ldv_samples;
   j["ldv_invalid_samples"] = counters.ldv_invalid;
-  return finish(j, r, out);
+  return finish_nav_output(j, r, out);
 }
 
 void add_drive_options(CLI::App* cmd, std::filesystem::path& drive, std::filesystem::path& out,
@@ -113,7 +124,7 @@ void add_ins_command(CLI::App& app, const GlobalOptions& global) {
       "Writes OUT (JSON: max_horizontal_error_m against DGPS, max_horizontal_error_truth_m with truth)\n"
       "and OUT's error time series as <stem>_errors.csv beside it.");
   add_drive_options(cmd, a->drive, a->out, a->static_s, "JSON summary to write");
-  cmd->callback([a, &global] { print_summary("ins", run_ins(a->drive, a->out, a->static_s, global), a->out); });
+  cmd->callback([a, &global] { print_nav_summary("ins", run_ins(a->drive, a->out, a->static_s, global), a->out); });
 }
 
 void add_dr_command(CLI::App& app, const GlobalOptions& global) {
@@ -138,7 +149,7 @@ void add_dr_command(CLI::App& app, const GlobalOptions& global) {
                 "same IMU): the alignment's heading and tilt then no longer carry them")
       ->needs(calib);
   cmd->callback([a, &global] {
-    print_summary("dr", run_dr(a->drive, a->calib, a->out, a->static_s, global, a->imu_biases), a->out);
+    print_nav_summary("dr", run_dr(a->drive, a->calib, a->out, a->static_s, global, a->imu_biases), a->out);
   });
 }
 

@@ -66,15 +66,7 @@ nav::ScenarioConfig config_from(const Overrides& o) {
   set_if(o.gnss_rate, c.gnss.rate_hz);
   set_if(o.outlier_fraction, c.gnss.outlier_fraction);
   set_if(o.outlier_m, c.gnss.outlier_m);
-  for (const std::string& s : o.outages) {
-    const std::size_t colon = s.find(':');
-    try {
-      if (colon == std::string::npos) throw std::invalid_argument(s);
-      c.gnss.outages.push_back({std::stod(s.substr(0, colon)), std::stod(s.substr(colon + 1))});
-    } catch (const std::exception&) {
-      throw std::invalid_argument("--gnss-outage '" + s + "': expected START_S:DURATION_S, e.g. 1800:300");
-    }
-  }
+  for (const std::string& s : o.outages) c.gnss.outages.push_back(parse_outage(s, "--gnss-outage"));
   set_if(o.bounce_m, c.roughness.bounce_amplitude_m);
   if (o.pitch_osc_deg) c.roughness.pitch_amplitude_rad = *o.pitch_osc_deg * kDeg;
   set_if(o.load_change_deg, c.load_change_deg);

@@ -164,6 +164,34 @@ TEST_F(Cli, CalibrateWritesTheKeysAndTheConvergenceSeries) {
   EXPECT_EQ(json_at(scratch_.path() / "dr.json")["imu_biases"], "none: the alignment's own estimates");
 }
 
+TEST_F(Cli, NavigateBridgesAnOutageAndScoresIt) {
+  const auto calib = scratch_.path() / "calib.json";
+  std::ofstream(calib) << R"({"phi_mz_deg": -0.28691, "dtheta1_deg": -1.21587, "dtheta2_deg": 0.01007})";
+  const auto out = scratch_.path() / "nav.json";
+  const Result r = run_ldvrig("-q navigate " + drive().string() + " --calib " + calib.string() + " --outage 300:120 --out " + out.string(),
+                              scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("outage 300 s + 120 s"));
+  const nlohmann::json j = json_at(out);
+  ASSERT_EQ(j["outages"].size(), 1u);
+  const nlohmann::json& o = j["outages"][0];
+  for (const char* k : {"start_s", "duration_s", "distance_m", "max_horizontal_error_m", "max_altitude_error_m", "error_pct_distance"})
+    EXPECT_TRUE(o.contains(k)) << k;
+  EXPECT_EQ(o["against"], "truth");
+  EXPECT_GT(o["distance_m"].get<double>(), 500.0);
+  EXPECT_LT(o["max_horizontal_error_m"].get<double>(), 1.0);
+  EXPECT_THAT(j["ldv"]["source"].get<std::string>(), HasSubstr("calib.json"));
+  EXPECT_TRUE(std::filesystem::exists(scratch_.path() / "nav_errors.csv"));
+
+  // An outage must be a time and a duration of the drive after its alignment.
+  Result e = run_ldvrig("-q navigate " + drive().string() + " --outage 300", scratch_.path());
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_THAT(e.err, HasSubstr("--outage '300': expected START_S:DURATION_S"));
+  e = run_ldvrig("-q navigate " + drive().string() + " --outage 10:60", scratch_.path());
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_THAT(e.err, HasSubstr("starts in the static period"));
+}
+
 TEST_F(Cli, DrTakesTheCalibratedImuBiasesOutWhenAsked) {
   const auto calib = scratch_.path() / "calib.json";
   ASSERT_EQ(run_ldvrig("-q calibrate " + drive().string() + " --out " + calib.string(), scratch_.path()).exit_code, 0);

@@ -44,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "ldvrig/nav/ldv_installation.hpp"
 #include "ldvrig/nav/ldv_model.hpp"
 #include "ldvrig/nav/navigation_run.hpp"
 
@@ -66,6 +67,13 @@ struct CalibrationOptions {
   double prior_phi_mz_deg = 1.0, prior_dtheta_deg = 2.0, prior_scale = 0.01, prior_lever_arm_m = 0.5,
          prior_delay_s = 0.05;
   double theta_d = kDesignInclinationRad;
+  // Navigation with known parameters (a calib.json): the filter starts from them and holds them.
+  std::optional<LdvInstallation> fixed_ldv;
+  // The navigator's position is the LDV track's (dead reckoning with the INS's attitude, reset to
+  // the filter's best estimate at every update): what carries the solution through an outage.
+  bool report_track = false;
+  // Through a DGPS outage, tie the INS to the LDV's track once per update interval (navigation).
+  bool bridge_outages = false;
 };
 
 // The calibration's state at one update: the series of the paper's Fig. 8.
@@ -99,6 +107,7 @@ struct CalibrationResult {
   std::size_t updates = 0, rejected_fixes = 0, ldv_rows_skipped = 0, outage_restarts = 0;
   std::size_t ldv_rows_rejected = 0;  // updates whose track rows the gate refused (made without them)
   std::size_t restarts = 0;           // every fix refused for 10 s: restarted from the DGPS position
+  std::size_t bridge_updates = 0;     // INS tied to the LDV's track in outages (bridge_outages)
   std::size_t ldv_updates = 0;  // updates with the LDV's rows: none, and nothing of the LDV was measured
   // What the drive offered the filter: the maneuvers that make the parameters observable.
   double turned_deg = 0.0;          // sum of |heading changes| while moving

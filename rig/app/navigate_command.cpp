@@ -1,0 +1,105 @@
+// ldvrig navigate: DGPS/INS/LDV integrated navigation over a drive, bridging DGPS outages with
+// the INS and the LDV, each outage scored against the truth (or the DGPS).
+#include <fmt/format.h>
+
+#include <numbers>
+
+#include "commands.hpp"
+#include "ldvrig/nav/integrated_navigation.hpp"
+#include "ldvrig/rig/files/json_file.hpp"
+#include "ldvrig/rig/nav_files/nav_outputs.hpp"
+#include "progress_bar.hpp"
+
+namespace ldvrig::app {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kOwnGapS = 2.0;  // a run without fixes longer than this is one of the drive's own outages
+
+struct NavigateArgs {
+  std::filesystem::path drive, out = "nav.json";
+  std::optional<std::filesystem::path> calib;
+  std::vector<std::string> outages;
+  std::optional<double> static_s;
+};
+
+nlohmann::json outage_json(const nav::OutageScore& s) {
+  return {{"start_s", s.outage.start_s},
+          {"duration_s", s.outage.duration_s},
+          {"distance_m", s.distance_m},
+          {"max_horizontal_error_m", s.max_horizontal_error_m},
+          {"max_altitude_error_m", s.max_altitude_error_m},
+          {"error_pct_distance", s.error_pct_distance},
+          {"against", s.against_truth ? "truth" : "DGPS"},
+          {"epochs_compared", s.epochs}};
+}
+
+void navigate(const NavigateArgs& a, const GlobalOptions& global) {
+  const rig::DriveInfo info = rig::read_drive_info(a.drive);
+  const nav::NavRunOptions run = run_options(info, a.static_s);
+  nav::CalibrationOptions fo;
+  fo.theta_d = info.theta_d;
+  if (a.calib) fo.fixed_ldv = rig::read_calibration(*a.calib, info.theta_d);
+
+  std::vector<nav::GnssOutage> outages;
+  for (const std::string& s : a.outages) {
+    const nav::GnssOutage o = parse_outage(s, "--outage");
+    if (o.start_s < run.static_s)
+      throw rig::InputError(fmt::format("--outage {}: it starts in the static period (the first {:g} s, the alignment's)", s, run.static_s));
+    outages.push_back(o);
+  }
+  const nav::DriveReferences refs = nav::load_references(a.drive);
+  for (const nav::GnssOutage& g : nav::gaps_in(refs.gnss, kOwnGapS))
+    if (g.start_s >= run.static_s) outages.push_back(g);
+
+  auto result = std::make_shared<nav::CalibrationResult>();
+  rig::ProgressBar bar("navigate", !global.quiet);
+  const nav::NavRunResult nr = nav::run_navigation(a.drive, run, nav::integrated_navigator(a.drive, fo, outages, result), bar.reporter());
+  bar.finish();
+
+  nlohmann::json j = rig::nav_run_json(nr, a.drive);
+  j["command"] = "navigate";
+  j["solution"] = "DGPS/INS/LDV: the calibration filter over the fixes outside the outages; the position is the LDV's track "
+                  "(the LDV's velocity with the INS's attitude), reset to the filter's estimate at every DGPS update";
+  nlohmann::json ldv = rig::calibration_json(result->ldv);
+  if (a.calib) {
+    ldv["source"] = std::filesystem::absolute(*a.calib).string();
+  } else {
+    ldv["source"] = "estimated online";
+    ldv["sigma_phi_mz_deg"] = result->sigma_ldv.x() / kDeg;
+    ldv["sigma_dtheta1_deg"] = result->sigma_ldv.y() / kDeg;
+    ldv["sigma_dtheta2_deg"] = result->sigma_ldv.z() / kDeg;
+  }
+  j["ldv"] = ldv;
+  j["updates"] = result->updates;
+  j["rejected_fixes"] = result->rejected_fixes;
+  j["outages"] = nlohmann::json::array();
+  const std::vector<nav::OutageScore> scores = nav::score_outages(nr, refs, outages);
+  for (const nav::OutageScore& s : scores) j["outages"].push_back(outage_json(s));
+  j = finish_nav_output(j, nr, a.out);
+  print_nav_summary("navigate", j, a.out);
+  for (const nav::OutageScore& s : scores)
+    fmt::print("  outage {:.0f} s + {:.0f} s: {:.0f} m driven, max error {:.2f} m horizontal ({:.4f} % of the distance), "
+               "{:.2f} m altitude, against {}\n",
+               s.outage.start_s, s.outage.duration_s, s.distance_m, s.max_horizontal_error_m, s.error_pct_distance,
+               s.max_altitude_error_m, s.against_truth ? "the truth" : "the DGPS");
+}
+
+}  // namespace
+
+void add_navigate_command(CLI::App& app, const GlobalOptions& global) {
+  auto a = std::make_shared<NavigateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "navigate",
+      "DGPS/INS/LDV integrated navigation over a drive: the calibration filter as the navigator, with the LDV's\n"
+      "parameters held at --calib's (else estimated online), bridging each DGPS outage (--outage, and the drive's\n"
+      "own gaps in gnss.csv) with the INS and the LDV. Writes OUT (JSON: the solution's summary and `outages`: start_s,\n"
+      "duration_s, distance_m, max_horizontal_error_m, max_altitude_error_m, error_pct_distance, against the truth\n"
+      "where the drive has it, else the DGPS) and its error series as <stem>_errors.csv beside it.");
+  add_drive_options(cmd, a->drive, a->out, a->static_s, "nav.json to write");
+  cmd->add_option("--calib", a->calib, "calib.json whose LDV parameters to hold (from `ldvrig calibrate` or a FAT)")->check(CLI::ExistingFile);
+  cmd->add_option("--outage", a->outages, "A DGPS outage START_S:DURATION_S to simulate (the filter does not see its fixes); repeatable");
+  cmd->callback([a, &global] { navigate(*a, global); });
+}
+
+}  // namespace ldvrig::app
