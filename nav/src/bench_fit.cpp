@@ -15,6 +15,7 @@ std::vector<std::string> parameter_names(const BenchFitOptions& o) {
     n.push_back("scale");
   }
   if (o.fit_yaw_offset) n.push_back("yaw_offset");
+  if (o.fit_latency) n.push_back("latency");
   return n;
 }
 
@@ -26,6 +27,7 @@ Eigen::VectorXd pack(const BenchParameters& p, const BenchFitOptions& o) {
     v.push_back(p.scale1);
   }
   if (o.fit_yaw_offset) v.push_back(p.yaw_offset);
+  if (o.fit_latency) v.push_back(p.latency_s);
   return Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
@@ -37,6 +39,7 @@ BenchParameters unpack(const Eigen::VectorXd& x, const BenchFitOptions& o, const
   p.scale1 = x[i++];
   p.scale2 = o.per_probe_scale ? x[i++] : p.scale1;
   if (o.fit_yaw_offset) p.yaw_offset = x[i++];
+  if (o.fit_latency) p.latency_s = x[i++];
   return p;
 }
 
@@ -52,13 +55,23 @@ Eigen::Matrix2d whitening(const BenchObservation& o) {
   return L.inverse();
 }
 
-// Weighted residuals: the whitened measured - predicted, both probes per observation.
-Eigen::VectorXd weighted_residuals(const std::vector<BenchObservation>& obs, const BenchParameters& p, double theta_d) {
-  Eigen::VectorXd r(2 * static_cast<Eigen::Index>(obs.size()));
+// What the LDV saw of a pose: the encoder's belt speed, less what the belt moved in its latency.
+BenchPose seen_by_ldv(const BenchObservation& o, const BenchParameters& p) {
+  BenchPose seen = o.pose;
+  seen.belt_speed_mps -= p.latency_s * o.belt_slope_mps2;
+  return seen;
+}
+
+// Weighted residuals: the whitened measured - predicted, both probes per observation, then the
+// latency's prior.
+Eigen::VectorXd weighted_residuals(const std::vector<BenchObservation>& obs, const BenchParameters& p, const BenchFitOptions& o) {
+  const auto n = static_cast<Eigen::Index>(obs.size());
+  Eigen::VectorXd r(2 * n + (o.fit_latency ? 1 : 0));
   for (std::size_t k = 0; k < obs.size(); ++k) {
-    const ProbeSpeeds s = predict_bench(p, obs[k].pose, theta_d);
+    const ProbeSpeeds s = predict_bench(p, seen_by_ldv(obs[k], p), o.theta_d);
     r.segment<2>(2 * static_cast<Eigen::Index>(k)) = whitening(obs[k]) * Eigen::Vector2d(obs[k].v1 - s.v1, obs[k].v2 - s.v2);
   }
+  if (o.fit_latency) r[2 * n] = (o.latency_prior_mean_s - p.latency_s) / o.latency_prior_s;
   return r;
 }
 
@@ -66,13 +79,13 @@ Eigen::VectorXd weighted_residuals(const std::vector<BenchObservation>& obs, con
 // smooth and cheap, and the test of the fit holds it to the injected truth).
 Eigen::MatrixXd weighted_jacobian(const std::vector<BenchObservation>& obs, const Eigen::VectorXd& x, const BenchFitOptions& o) {
   constexpr double h = 1e-7;
-  Eigen::MatrixXd J(2 * static_cast<Eigen::Index>(obs.size()), x.size());
+  Eigen::MatrixXd J(2 * static_cast<Eigen::Index>(obs.size()) + (o.fit_latency ? 1 : 0), x.size());
   for (Eigen::Index j = 0; j < x.size(); ++j) {
     Eigen::VectorXd up = x, down = x;
     up[j] += h;
     down[j] -= h;
     // Residuals are measured - predicted: the prediction's derivative is minus theirs.
-    J.col(j) = -(weighted_residuals(obs, unpack(up, o), o.theta_d) - weighted_residuals(obs, unpack(down, o), o.theta_d)) / (2 * h);
+    J.col(j) = -(weighted_residuals(obs, unpack(up, o), o) - weighted_residuals(obs, unpack(down, o), o)) / (2 * h);
   }
   return J;
 }
@@ -112,25 +125,27 @@ BenchFit fit_bench(const std::vector<BenchObservation>& obs, const BenchFitOptio
   if (2 * static_cast<int>(obs.size()) <= n)
     throw std::invalid_argument("the bench fit needs more than " + std::to_string(n) + " probe readings, got " +
                                 std::to_string(2 * obs.size()));
-  Eigen::VectorXd x = pack(BenchParameters{}, o);
+  BenchParameters start;
+  start.latency_s = o.latency_prior_mean_s;
+  Eigen::VectorXd x = pack(start, o);
   for (fit.iterations = 1; fit.iterations <= 30; ++fit.iterations) {
     const Eigen::MatrixXd J = weighted_jacobian(obs, x, o);
     if (fit.iterations == 1) require_observable(J, fit.names);
-    const Eigen::VectorXd r = weighted_residuals(obs, unpack(x, o), o.theta_d);
+    const Eigen::VectorXd r = weighted_residuals(obs, unpack(x, o), o);
     const Eigen::VectorXd step = J.colPivHouseholderQr().solve(r);  // Gauss-Newton
     x += step;
     if (step.cwiseAbs().maxCoeff() < 1e-12) break;
   }
   fit.parameters = unpack(x, o);
   const Eigen::MatrixXd J = weighted_jacobian(obs, x, o);
-  const Eigen::VectorXd r = weighted_residuals(obs, fit.parameters, o.theta_d);
+  const Eigen::VectorXd r = weighted_residuals(obs, fit.parameters, o);
   fit.chi2 = r.squaredNorm();
-  fit.dof = 2 * static_cast<int>(obs.size()) - n;
+  fit.dof = 2 * static_cast<int>(obs.size()) + (o.fit_latency ? 1 : 0) - n;  // the prior is a reading too
   fit.covariance = (J.transpose() * J).inverse();
   fit.bound = fit.covariance.diagonal().cwiseSqrt();
   if (fit.dof > 0 && fit.chi2 / fit.dof > 1.0) fit.covariance *= fit.chi2 / fit.dof;
   for (const BenchObservation& b : obs) {
-    const ProbeSpeeds s = predict_bench(fit.parameters, b.pose, o.theta_d);
+    const ProbeSpeeds s = predict_bench(fit.parameters, seen_by_ldv(b, fit.parameters), o.theta_d);
     fit.residuals.push_back({b.v1 - s.v1, b.v2 - s.v2});
   }
   return fit;

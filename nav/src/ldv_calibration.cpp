@@ -20,6 +20,9 @@ namespace {
 
 using MatX = Eigen::MatrixXd;
 using VecX = Eigen::VectorXd;
+// Three rows over the states, without a heap allocation (the most states: 12 + 3 + 1 + 3 + 1 + 3).
+constexpr int kMaxStates = 23;
+using Rows3 = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor, 3, kMaxStates>;
 using namespace ins_state;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kStandardGravity = 9.80665;
@@ -53,13 +56,13 @@ struct Layout {
 struct LdvTrack {
   Geodetic anchor;                    // the track's position at the last update
   Vec3 moved = Vec3::Zero();          // m, ENU, since the anchor
-  MatX h_step;                        // integral of the rows over the covariance step
+  Rows3 h_step;                        // integral of the rows over the covariance step
   double longest_hold = 0.0;          // s, since the last update
   double hold_variance = 0.0;         // m^2 per axis, what the holds since the last update may have missed
   bool has_prev = false;
   double prev_t = 0.0;
   Vec3 prev_v = Vec3::Zero();
-  MatX prev_h;
+  Rows3 prev_h;
   double hold_start = -1.0;           // the last valid sample's time while holding, else < 0
 
   Geodetic position() const { return displace(anchor, moved); }
@@ -69,7 +72,7 @@ struct LdvTrack {
     longest_hold = hold_start >= 0.0 ? prev_t - hold_start : 0.0;
     hold_variance = 0.0;
   }
-  void add(double t, const Vec3& v, const MatX& h) {
+  void add(double t, const Vec3& v, const Rows3& h) {
     if (has_prev) {
       const double dt = t - prev_t;
       moved += 0.5 * (prev_v + v) * dt;
@@ -117,7 +120,7 @@ class LdvCalibrationFilter final : public Navigator {
     if (o.fixed_ldv) assumed_ = *o.fixed_ldv;
     init_covariance(a);
     track_.anchor = a.state.pos;
-    track_.h_step = MatX::Zero(3, layout_.n);
+    track_.h_step = Rows3::Zero(3, layout_.n);
     last_update_t_ = a.state.t;
     if (o_.smoother) transition_since_update_ = MatX::Identity(layout_.n, layout_.n);
     while (next_fix_ < fixes_.size() && fixes_[next_fix_].t <= a.state.t + 1e-6) ++next_fix_;
@@ -243,14 +246,24 @@ class LdvCalibrationFilter final : public Navigator {
     const double dt = cov_elapsed_;
     const Mat12 F = ins_error_dynamics(ins_.state(), cov_force_ / dt);
     const Mat12 Fdt = F * dt;
-    MatX Phi = MatX::Identity(layout_.n, layout_.n);
-    Phi.topLeftCorner<kCount, kCount>() += Fdt + 0.5 * Fdt * Fdt;
-    Phi.middleRows(layout_.track, 3) += track_.h_step;
-    P_ = Phi * P_ * Phi.transpose();
+    const Mat12 Phi_ins = Mat12::Identity() + Fdt + 0.5 * Fdt * Fdt;
+    const int t = layout_.track;
+    // Phi P Phi' by its blocks: only the INS rows and the track's rows of Phi differ from I.
+    MatX A = P_;
+    A.topRows<kCount>() = Phi_ins * P_.topRows<kCount>();
+    A.middleRows(t, 3) += track_.h_step * P_;
+    P_ = A;
+    P_.leftCols<kCount>() = A.leftCols<kCount>() * Phi_ins.transpose();
+    P_.middleCols(t, 3) += A * track_.h_step.transpose();
+    if (o_.smoother) {
+      MatX Phi = MatX::Identity(layout_.n, layout_.n);
+      Phi.topLeftCorner<kCount, kCount>() = Phi_ins;
+      Phi.middleRows(t, 3) += track_.h_step;
+      transition_since_update_ = Phi * transition_since_update_;
+    }
     P_.topLeftCorner<kCount, kCount>() +=
         ins_process_noise(o_.imu.arw_deg_rth * kDeg / 60.0, o_.imu.vrw_ug_rthz * 1e-6 * kStandardGravity, dt);
     P_.block<3, 3>(layout_.track, layout_.track) += track_noise(dt);
-    if (o_.smoother) transition_since_update_ = Phi * transition_since_update_;
     track_.h_step.setZero();
     cov_force_.setZero();
     cov_elapsed_ = 0.0;
@@ -276,7 +289,7 @@ class LdvCalibrationFilter final : public Navigator {
       }
       const LdvVelocity lv = ldv_velocity_with_jacobian(assumed_, {x.v1, x.v2}, ins_.state().q_b_n.toRotationMatrix(), s.dtheta / dt, accel_n);
       const LdvVelocityJacobian& j = lv.jacobian;
-      MatX h = MatX::Zero(3, layout_.n);
+      Rows3 h = Rows3::Zero(3, layout_.n);
       h.block<3, 3>(0, kAttitude) = j.attitude;
       h.col(layout_.phi_mz) = j.phi_mz;
       h.block<3, 2>(0, layout_.dtheta) = j.dtheta;

@@ -47,9 +47,11 @@ void add_plan_command(CLI::App& app, const GlobalOptions&) {
       const nav::BenchParameters design{};
       const Eigen::VectorXd crb = nav::bench_cramer_rao(nav::expected_observations(moving, design, a->dynamics), design);
       fmt::print("{}: {} poses, {:.1f} s of bench time for the poses; Cramer-Rao sigma {:.5f} deg (dtheta1), {:.5f} deg (dtheta2), "
-                 "{:.2e} (scale), {:.4f} deg (yaw offset), from the probe noise alone ({} m/s per frame at {} Hz)\n",
+                 "{:.2e} (scale), {:.4f} deg (yaw offset), from the probe noise ({} m/s per frame at {} Hz) and the belt "
+                 "encoder's ({} m/s per reading at {} Hz), common to both probes\n",
                  a->evaluate->string(), plan.poses.size(), nav::plan_time(plan.poses, a->dynamics), crb[0] / kDeg, crb[1] / kDeg,
-                 crb[2], crb[3] / kDeg, a->dynamics.probe_noise_mps, plan.rate_hz);
+                 crb[2], crb[3] / kDeg, a->dynamics.probe_noise_mps, plan.rate_hz, a->dynamics.belt_encoder_noise_mps,
+                 a->dynamics.encoder_rate_hz);
       return;
     }
     if (!a->out) throw CLI::RequiredError("--out");

@@ -95,7 +95,8 @@ TEST(BenchFit, TheCramerRaoBoundIsTheFitsSigmaWhenTheNoiseIsAsStated) {
 
 namespace {
 // A pose as the bench measures it: the encoder reads the belt with an error that both probes
-// share (they see the true belt), each probe adds its own noise.
+// share (they see the true belt), each probe adds its own noise, and where the belt's speed moves
+// within the dwell the LDV, late by its latency, saw it slower by latency x slope.
 struct BenchNoise {
   double probe = 6e-6, belt = 3e-5;  // standard errors of a 1-s dwell: the simulated bench's probes, a coarse encoder
 };
@@ -104,10 +105,13 @@ std::vector<BenchObservation> observe_with_belt_error(const std::vector<BenchPos
   std::normal_distribution<double> unit(0.0, 1.0);
   std::vector<BenchObservation> obs;
   for (const BenchPose& p : plan) {
-    const ProbeSpeeds s = predict_bench(truth, p);
+    const double slope = 1e-3 * unit(rng);  // m/s^2: the belt settling, its ripple
+    BenchPose seen = p;
+    seen.belt_speed_mps -= truth.latency_s * slope;
+    const ProbeSpeeds s = predict_bench(truth, seen);
     BenchPose read = p;
     read.belt_speed_mps += n.belt * unit(rng);
-    obs.push_back({read, s.v1 + n.probe * unit(rng), s.v2 + n.probe * unit(rng), n.probe, n.probe, n.belt});
+    obs.push_back({read, s.v1 + n.probe * unit(rng), s.v2 + n.probe * unit(rng), n.probe, n.probe, n.belt, slope});
   }
   return obs;
 }
@@ -119,12 +123,13 @@ struct Consistency {
 // Over many DUTs of varied parameters; weigh() may replace what the fit is told of the noise.
 Consistency fit_many_duts(const std::function<void(BenchObservation&)>& weigh) {
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> angle(-1.0 * kDeg, 1.0 * kDeg), scale(-0.003, 0.003), yaw(-0.5 * kDeg, 0.5 * kDeg);
+  std::uniform_real_distribution<double> angle(-1.0 * kDeg, 1.0 * kDeg), scale(-0.003, 0.003), yaw(-0.5 * kDeg, 0.5 * kDeg),
+      latency(0.0005, 0.005);
   double z2 = 0.0, e2 = 0.0, b2 = 0.0;
   int n = 0;
   for (int dut = 0; dut < 500; ++dut) {
     const double common_scale = scale(rng);
-    const BenchParameters truth{angle(rng), angle(rng), common_scale, common_scale, yaw(rng)};
+    const BenchParameters truth{angle(rng), angle(rng), common_scale, common_scale, yaw(rng), latency(rng)};
     std::vector<BenchObservation> obs = observe_with_belt_error(fat_like_plan(), truth, BenchNoise{}, rng);
     std::vector<BenchObservation> told = obs;
     for (BenchObservation& o : told) weigh(o);

@@ -45,6 +45,22 @@ struct Stats {
   double white_sem() const { return n > 1 ? std::sqrt(sum_diff_sq / (2.0 * (n - 1)) / n) : 0.0; }
 };
 
+// The least-squares slope of readings against their times.
+struct Trend {
+  double n = 0, st = 0, sx = 0, stt = 0, stx = 0;
+  void add(double t, double x) {
+    n += 1;
+    st += t;
+    sx += x;
+    stt += t * t;
+    stx += t * x;
+  }
+  double slope() const {
+    const double var = stt - st * st / n;
+    return n > 2 && var > 0.0 ? (stx - st * sx / n) / var : 0.0;
+  }
+};
+
 }  // namespace
 
 BenchAcquisition::BenchAcquisition(BenchSession& bench, fw::LdvDevice& ldv, std::uint32_t rate_hz, const std::filesystem::path& dir)
@@ -145,6 +161,7 @@ PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
   drain(-1, nullptr);
   const double t0 = monotonic_seconds(), t1 = t0 + planned.dwell_s;
   Stats belt, tilt, rotation, v1, v2;
+  Trend belt_trend;
   std::vector<fw::TimedFrame> frames;
   while (monotonic_seconds() < t1) {
     throw_if_interrupted();
@@ -152,6 +169,7 @@ PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
     const double b = bench_.belt().encoder(), ti = bench_.stage().encoder(StageAxis::kTilt),
                  ro = bench_.stage().encoder(StageAxis::kRotation);
     belt.add(b);
+    belt_trend.add(t - t0, b);
     tilt.add(ti);
     rotation.add(ro);
     encoders_out_->write(fmt::format("{},{:.6f},{:.6f},{:.5f},{:.5f}\n", c.index, t, b, ti / kDeg, ro / kDeg));
@@ -182,6 +200,7 @@ PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
   o.sigma_v1 = v1.white_sem();
   o.sigma_v2 = v2.white_sem();
   o.sigma_belt_mps = belt.white_sem();
+  o.belt_slope_mps2 = belt_trend.slope();
   return c;
 }
 

@@ -46,7 +46,7 @@ nlohmann::json pose_json(const PoseCapture& c, const std::optional<nav::BenchPar
   const nav::BenchObservation& o = c.observation;
   nlohmann::json j{{"index", c.index}, {"phase", c.planned.phase}, {"speed_mps", o.pose.belt_speed_mps},
                    {"tilt_deg", o.pose.tilt_rad / kDeg}, {"rot_deg", o.pose.rotation_rad / kDeg}, {"v1", o.v1}, {"v2", o.v2},
-                   {"sigma_v1", o.sigma_v1}, {"sigma_v2", o.sigma_v2}, {"sigma_belt_mps", o.sigma_belt_mps}, {"frames", c.frames}, {"flagged", c.flagged},
+                   {"sigma_v1", o.sigma_v1}, {"sigma_v2", o.sigma_v2}, {"sigma_belt_mps", o.sigma_belt_mps}, {"belt_slope_mps2", o.belt_slope_mps2}, {"frames", c.frames}, {"flagged", c.flagged},
                    {"quality_min", c.quality_min}};
   if (fitted) {
     const nav::ProbeSpeeds p = nav::predict_bench(*fitted, o.pose);
@@ -128,11 +128,25 @@ std::vector<PoseCapture> capture_phase(ProcedureSetup& s, BenchAcquisition& acq,
   return out;
 }
 
-// The bench fit of the captures into the phase's data; with fat_limits, measured against the FAT's.
-nav::BenchFit fit_and_measure(const std::vector<PoseCapture>& captures, Phase& p, bool fat_limits) {
+std::vector<nav::BenchObservation> observations_of(const std::vector<PoseCapture>& captures) {
   std::vector<nav::BenchObservation> obs;
   for (const PoseCapture& c : captures) obs.push_back(c.observation);
-  const nav::BenchFit fit = nav::fit_bench(obs);
+  return obs;
+}
+
+// The dynamic check measures the LDV's latency to about a millisecond (kLatencyPriorS): the
+// bench fit then holds its latency nuisance to that.
+constexpr double kLatencyPriorS = 0.001;
+
+// The bench fit of the captures into the phase's data; with fat_limits, measured against the FAT's.
+nav::BenchFit fit_and_measure(const std::vector<PoseCapture>& captures, Phase& p, bool fat_limits,
+                              std::optional<double> measured_latency_s = std::nullopt) {
+  nav::BenchFitOptions options;
+  if (measured_latency_s) {
+    options.latency_prior_mean_s = *measured_latency_s;
+    options.latency_prior_s = kLatencyPriorS;
+  }
+  const nav::BenchFit fit = nav::fit_bench(observations_of(captures), options);
   const nav::BenchParameters& f = fit.parameters;
   double sum_sq = 0;
   for (const nav::ProbeSpeeds& r : fit.residuals) sum_sq += r.v1 * r.v1 + r.v2 * r.v2;
@@ -142,7 +156,8 @@ nav::BenchFit fit_and_measure(const std::vector<PoseCapture>& captures, Phase& p
   p.data() = {{"dtheta1_deg", f.dtheta1 / kDeg}, {"dtheta2_deg", f.dtheta2 / kDeg}, {"scale", f.scale1},
               {"yaw_offset_deg", f.yaw_offset / kDeg}, {"dtheta1_sigma_deg", fit.sigma("dtheta1") / kDeg},
               {"dtheta2_sigma_deg", fit.sigma("dtheta2") / kDeg}, {"scale_sigma", fit.sigma("scale")},
-              {"yaw_offset_sigma_deg", fit.sigma("yaw_offset") / kDeg}, {"crb_dtheta1_deg", crb[0] / kDeg},
+              {"yaw_offset_sigma_deg", fit.sigma("yaw_offset") / kDeg}, {"latency_ms", f.latency_s * 1e3},
+              {"latency_sigma_ms", fit.sigma("latency") * 1e3}, {"crb_dtheta1_deg", crb[0] / kDeg},
               {"crb_dtheta2_deg", crb[1] / kDeg}, {"chi2", fit.chi2}, {"dof", fit.dof}, {"poses", poses},
               {"observability", "phi_mz is not observable on the bench (it needs the IMU on the vehicle); the dthetas are "
                                 "relative to the tilt stage's zero"}};
@@ -228,7 +243,9 @@ ProcedureResult run_fat(ProcedureSetup& s) {
       p.measure("rotation_sweep_quality_min", p.data()["quality_min"].get<double>());
       all.insert(all.end(), c.begin(), c.end());
     });
-    run.phase("bench_fit", [&](Phase& p) { fit = fit_and_measure(all, p, true); });
+    // The dynamic check first: its latency sharpens the bench fit (and its model speed needs only
+    // a first fit's dthetas, to far better than the ripple it measures).
+    std::optional<double> latency_s;
     if (s.plan.dynamic.cycles > 0) {
       run.phase("dynamic_check", [&](Phase& p) {
         s.progress(static_cast<double>(done) / total, "dynamic check");
@@ -239,8 +256,9 @@ ProcedureResult run_fat(ProcedureSetup& s) {
           ldv.push_back({f.host_time_s, {acq.ldv_half_wavelength() * f.frame.doppler1_hz(), acq.ldv_half_wavelength() * f.frame.doppler2_hz()}});
         std::vector<nav::TimedAngle> tilt;
         for (const auto& t : osc.tilt) tilt.push_back({t.t, t.value});
-        const nav::BenchParameters& f = fit->parameters;
+        const nav::BenchParameters f = nav::fit_bench(observations_of(all)).parameters;
         const nav::DynamicCheckResult d = nav::analyse_dynamic_check(ldv, tilt, nav::LdvModel({0.0, f.dtheta1, f.dtheta2, f.scale1}));
+        latency_s = d.latency_s;
         p.measure("dynamic_probe_swing_pct", d.probe1_swing_pct);
         p.measure("dynamic_speed_ripple_pct", d.speed_ripple_pct);
         p.measure("ldv_latency_ms", d.latency_s * 1e3);
@@ -253,6 +271,7 @@ ProcedureResult run_fat(ProcedureSetup& s) {
         p.data() = {{"series_t_v1_v2_speed", series}, {"tilt_t_deg", enc}};
       });
     }
+    run.phase("bench_fit", [&](Phase& p) { fit = fit_and_measure(all, p, true, latency_s); });
     if (run.any_phase_failed()) {
       run.skip("calibration_file", "the DUT failed: no calibration file is issued");
       return;

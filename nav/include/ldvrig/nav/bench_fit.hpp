@@ -29,17 +29,26 @@ struct BenchObservation {
   double v1 = 0.0, v2 = 0.0;       // mean line-of-sight speeds, m/s
   double sigma_v1 = 1e-5, sigma_v2 = 1e-5;  // their standard errors from the probes' noise
   double sigma_belt_mps = 0.0;     // standard error of the encoder's mean belt speed
+  double belt_slope_mps2 = 0.0;    // the encoder's trend over the dwell (settling, ripple)
 };
 
 struct BenchParameters {
   double dtheta1 = 0.0, dtheta2 = 0.0;  // rad
   double scale1 = 0.0, scale2 = 0.0;    // reported = (1 + scale) * true; equal unless per probe
   double yaw_offset = 0.0;              // rad: true rotation = encoder + yaw_offset
+  double latency_s = 0.0;               // the LDV shows the belt of latency_s before its frames' time
 };
 
+// The LDV's latency shifts its window against the encoder's: where the belt's speed moves within
+// a dwell (settling, ripple), the LDV saw the encoder's mean less latency x slope. The fit carries
+// the latency as a nuisance, held to latency_prior_mean_s +- latency_prior_s (the dynamic check's
+// measurement where the FAT has one; else 0 +- 20 ms) where the slopes cannot tell it.
 struct BenchFitOptions {
   bool per_probe_scale = false;
   bool fit_yaw_offset = true;
+  bool fit_latency = true;
+  double latency_prior_mean_s = 0.0;
+  double latency_prior_s = 0.02;
   double theta_d = kDesignInclinationRad;
 };
 
