@@ -43,7 +43,6 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
                                     const std::string& command_line) {
   nlohmann::json outages = nlohmann::json::array();
   for (const nav::GnssOutage& o : c.gnss.outages) outages.push_back({{"start_s", o.start_s}, {"duration_s", o.duration_s}});
-  constexpr double kUg = 1e-6 * 9.80665;
   nlohmann::json truth_ldv = calibration_json(c.ldv.truth);
   truth_ldv["lever_arm_m"] = vec_json(c.ldv.lever_arm_b, 1.0);
   truth_ldv["delay_s"] = c.ldv.delay_s;
