@@ -108,8 +108,9 @@ TEST(IndependentClient, AOneBasedMapPutsEachQuantityAtItsReference) {
   ModbusLink link(link_to(sim.server()));
   Stage stage(link, map, {}, {});
   home_and_move_tilt(stage, 7.0);
-  // mbpoll's default, 1-based references: 103 is holding register 40103.
-  EXPECT_NEAR(static_cast<double>(value_at(mbpoll(sim.server().port(), "-t 4:int -B -r 103 127.0.0.1"), 103)), 70000.0, 5.0);
+  // mbpoll's default, 1-based references: 103 is holding register 40103. Within the band the move
+  // settled into (0.001 deg, 10 counts): the stage's settling wobble may still be in it.
+  EXPECT_NEAR(static_cast<double>(value_at(mbpoll(sim.server().port(), "-t 4:int -B -r 103 127.0.0.1"), 103)), 70000.0, 10.0);
 }
 
 TEST(IndependentClient, TheFaultRegisterArmsAnAlarmForTheNextMove) {
