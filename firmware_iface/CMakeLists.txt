@@ -1,11 +1,11 @@
 # firmware_iface: the contract with the LDV's firmware (PROTOCOL.md), its codec (no libusb: the
 # emulated LDV uses it too), and the host driver over libusb.
-find_package(ZLIB REQUIRED)
+pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 
 add_library(ldvrig_firmware_codec src/frame_codec.cpp src/protocol.cpp)
 target_include_directories(ldvrig_firmware_codec PUBLIC include)
-target_link_libraries(ldvrig_firmware_codec PUBLIC ZLIB::ZLIB)
+target_link_libraries(ldvrig_firmware_codec PRIVATE PkgConfig::ISAL)
 ldvrig_layer_check(ldvrig_firmware_codec)
 
 add_library(ldvrig_firmware_host src/clock_sync.cpp src/ldv_device.cpp src/ldv_stream.cpp)

@@ -8,7 +8,7 @@ packages=(
   clang libclang-rt-14-dev
   libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtomlplusplus-dev
   libmodbus-dev mbpoll socat
-  libusb-1.0-0-dev umockdev libumockdev-dev libglib2.0-dev libreaderwriterqueue-dev zlib1g-dev
+  libusb-1.0-0-dev umockdev libumockdev-dev libglib2.0-dev libreaderwriterqueue-dev libisal-dev
   libsqlite3-dev libssl-dev chromium
   libgtest-dev libgmock-dev libbenchmark-dev
 )

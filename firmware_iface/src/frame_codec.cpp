@@ -1,6 +1,6 @@
 #include "ldvrig/firmware_iface/frame_codec.hpp"
 
-#include <zlib.h>
+#include <isa-l/crc.h>
 
 #include "ldvrig/firmware_iface/little_endian.hpp"
 #include "ldvrig/firmware_iface/protocol.hpp"
@@ -11,8 +11,10 @@ namespace {
 constexpr std::size_t kCrcAt = 28;
 }  // namespace
 
+// ISA-L's folding CRC (PCLMULQDQ where the CPU has it): 8 ns per 28-byte frame here against
+// zlib's 57, which was most of the decoder's time (docs/benchmarks.md).
 std::uint32_t crc32_of(std::span<const std::uint8_t> bytes) {
-  return static_cast<std::uint32_t>(crc32(0L, bytes.data(), static_cast<uInt>(bytes.size())));
+  return crc32_gzip_refl(0, bytes.data(), bytes.size());
 }
 
 std::array<std::uint8_t, Frame::kSize> encode_frame(const Frame& f) {

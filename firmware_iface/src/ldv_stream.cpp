@@ -13,7 +13,7 @@ using base::monotonic_seconds;
 
 struct LdvStream::Queue {
   explicit Queue(std::size_t n) : frames(n) {}
-  moodycamel::ReaderWriterQueue<TimedFrame> frames;
+  moodycamel::BlockingReaderWriterQueue<TimedFrame> frames;
 };
 
 LdvStream::LdvStream(LdvDevice& device, const StreamConfig& config)
@@ -111,6 +111,8 @@ void LdvStream::handle(libusb_transfer* t) {
 }
 
 bool LdvStream::pop(TimedFrame& out) { return queue_->frames.try_dequeue(out); }
+
+bool LdvStream::pop(TimedFrame& out, std::chrono::microseconds wait) { return queue_->frames.wait_dequeue_timed(out, wait); }
 
 std::optional<std::string> LdvStream::error() const {
   const std::lock_guard lock(stats_mutex_);

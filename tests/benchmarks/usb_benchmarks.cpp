@@ -10,7 +10,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <thread>
 
 #include <unistd.h>
 
@@ -52,24 +51,25 @@ void BM_DecodeFrames(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodeFrames);
 
-// CPU seconds of the host's threads: the stream's event thread and the consumer (the main
-// thread); not the emulator's, nor umockdev's (from /proc).
-double host_cpu() {
-  double ticks = 0;
+// CPU seconds of the host's threads, from /proc's scheduler statistics (nanoseconds; the clock
+// ticks of /proc/.../stat are too coarse for a few per cent of a few seconds): the stream's event
+// thread and the consumer (the main thread); not the emulator's, nor umockdev's.
+struct HostCpu {
+  double events = 0, consumer = 0;
+};
+
+HostCpu host_cpu() {
+  HostCpu cpu;
   for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
     std::string name;
     std::getline(std::ifstream(task.path() / "comm"), name);
-    if (name != "ldv-events" && task.path().filename() != std::to_string(getpid())) continue;
-    std::string stat;
-    std::getline(std::ifstream(task.path() / "stat"), stat);
-    std::istringstream fields(stat.substr(stat.rfind(')') + 2));
-    std::string skip;
-    for (int i = 0; i < 11; ++i) fields >> skip;  // fields 3..13
-    double utime = 0, stime = 0;
-    fields >> utime >> stime;
-    ticks += utime + stime;
+    const bool consumer = task.path().filename() == std::to_string(getpid());
+    if (name != "ldv-events" && !consumer) continue;
+    double on_cpu_ns = 0;
+    std::ifstream(task.path() / "schedstat") >> on_cpu_ns;
+    (consumer ? cpu.consumer : cpu.events) += on_cpu_ns * 1e-9;
   }
-  return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
+  return cpu;
 }
 
 double process_cpu() {
@@ -80,37 +80,34 @@ double process_cpu() {
 
 struct StreamRun {
   std::uint64_t received = 0, lost = 0;
-  double seconds = 0, host_cpu = 0, process_cpu = 0;
+  double seconds = 0, events_cpu = 0, consumer_cpu = 0, process_cpu = 0;
 };
 
 // Streams `seconds` at `rate` from a fresh emulated LDV, consuming as fast as it can.
-StreamRun stream_for(std::uint32_t rate, double seconds) {
+StreamRun stream_for(std::uint32_t rate, double seconds, const fw::StreamConfig& config) {
   fixtures::LdvDut dut;
   dut.max_rate_hz = 2'000'000;
   fixtures::EmulatedLdv ldv(dut, [](double) { return nav::BenchPose{1.5, 0.0, 0.0}; });
   fw::UsbContext usb;
   fw::LdvDevice device(usb);
   device.set_rate(rate);
-  fw::StreamConfig config;
-  config.transfer_bytes = 65536;
   fw::LdvStream stream(device, config);
   const std::uint64_t expected = static_cast<std::uint64_t>(rate * seconds);
-  const double cpu0 = process_cpu(), host0 = host_cpu();
+  const double cpu0 = process_cpu();
+  const HostCpu host0 = host_cpu();
   const auto t0 = std::chrono::steady_clock::now();
   device.start_stream();
   StreamRun run;
   fw::TimedFrame f;
   while (run.received < expected && !stream.ended() &&
          std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(seconds + 5.0)) {
-    if (stream.pop(f)) {
-      ++run.received;
-    } else {
-      std::this_thread::sleep_for(std::chrono::microseconds(500));
-    }
+    if (stream.pop(f, std::chrono::milliseconds(20))) ++run.received;  // as `ldv capture` consumes
   }
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   run.process_cpu = process_cpu() - cpu0;
-  run.host_cpu = host_cpu() - host0;
+  const HostCpu host1 = host_cpu();
+  run.events_cpu = host1.events - host0.events;
+  run.consumer_cpu = host1.consumer - host0.consumer;
   const fw::StreamStats s = stream.stats();
   run.lost = s.decoder.missing + s.overflow + (expected - run.received);
   device.stop_stream();
@@ -119,9 +116,11 @@ StreamRun stream_for(std::uint32_t rate, double seconds) {
 
 void BM_HostCpuOf10kHzStream(benchmark::State& state) {
   for (auto _ : state) {
-    const StreamRun r = stream_for(10000, 5.0);
+    const StreamRun r = stream_for(10000, 10.0, fw::StreamConfig{});  // as `ldv capture` streams
     state.SetIterationTime(r.seconds);
-    state.counters["host_cpu_s_per_s"] = r.host_cpu / r.seconds;
+    state.counters["host_cpu_s_per_s"] = (r.events_cpu + r.consumer_cpu) / r.seconds;
+    state.counters["events_cpu_s_per_s"] = r.events_cpu / r.seconds;
+    state.counters["consumer_cpu_s_per_s"] = r.consumer_cpu / r.seconds;
     state.counters["process_cpu_s_per_s"] = r.process_cpu / r.seconds;  // host + emulator + umockdev
     state.counters["lost"] = static_cast<double>(r.lost);
   }
@@ -130,7 +129,9 @@ BENCHMARK(BM_HostCpuOf10kHzStream)->Iterations(1)->UseManualTime()->Unit(benchma
 
 void BM_LosslessRate(benchmark::State& state) {
   for (auto _ : state) {
-    const StreamRun r = stream_for(static_cast<std::uint32_t>(state.range(0)), 3.0);
+    fw::StreamConfig config;
+    config.transfer_bytes = 65536;  // fewer completions per second than the default's 16 KiB
+    const StreamRun r = stream_for(static_cast<std::uint32_t>(state.range(0)), 3.0, config);
     state.SetIterationTime(r.seconds);
     state.counters["lost"] = static_cast<double>(r.lost);
     state.counters["received"] = static_cast<double>(r.received);

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <thread>
 
 #include <fmt/format.h>
 
@@ -83,12 +82,10 @@ CaptureResult capture_ldv(fw::LdvDevice& ldv, const CaptureRequest& request, con
   try {
     while (result.frames < result.expected) {
       throw_if_interrupted();
-      if (!stream.pop(t)) {
+      // Sleeps until a transfer's frames come; the bound keeps Ctrl-C and the stream's end prompt.
+      if (!stream.pop(t, std::chrono::milliseconds(20))) {
         if (stream.ended() && !stream.pop(t)) break;  // drained: every frame that came is written
-        if (!stream.ended()) {
-          std::this_thread::sleep_for(std::chrono::microseconds(500));  // the consumer's polling period
-          continue;
-        }
+        if (!stream.ended()) continue;
       }
       const fw::Frame& f = t.frame;
       line.clear();

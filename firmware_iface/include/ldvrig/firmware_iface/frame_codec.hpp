@@ -42,7 +42,7 @@ struct Frame {
   bool operator==(const Frame&) const = default;
 };
 
-// CRC-32/ISO-HDLC (zlib's crc32: polynomial 0x04C11DB7 reflected, init and final xor 0xFFFFFFFF).
+// CRC-32/ISO-HDLC (zlib's and gzip's crc32: polynomial 0x04C11DB7 reflected, init and final xor 0xFFFFFFFF).
 std::uint32_t crc32_of(std::span<const std::uint8_t> bytes);
 
 std::array<std::uint8_t, Frame::kSize> encode_frame(const Frame& f);

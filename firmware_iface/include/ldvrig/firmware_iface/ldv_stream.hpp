@@ -58,6 +58,9 @@ class LdvStream {
 
   // The next frame, if one is waiting (consumer thread only).
   bool pop(TimedFrame& out);
+  // The next frame, waiting at most `wait` for one to come (consumer thread only): the consumer
+  // sleeps until a transfer's frames arrive instead of polling the queue.
+  bool pop(TimedFrame& out, std::chrono::microseconds wait);
   // Whether the stream has ended (the error says why); frames may still be waiting in the queue.
   bool ended() const { return ended_.load(); }
   std::optional<std::string> error() const;
