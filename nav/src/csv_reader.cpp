@@ -28,7 +28,8 @@ CsvReader::CsvReader(std::FILE* stream, const std::filesystem::path& name, std::
     : path_(name), file_(stream, &std::fclose), buffer_(kBufferBytes) {
   if (!file_) throw DriveFormatError(path_.string() + ": cannot open: " + std::strerror(errno));
   if (!read_line()) fail("empty file: expected a header line with " + std::to_string(columns.size()) + " columns");
-  const std::vector<std::string_view> header = split(line_);
+  split(current_);
+  const std::vector<std::string_view> header = fields_;
   field_count_ = header.size();
   std::string have;
   for (std::string_view h : header) have += (have.empty() ? "" : ",") + std::string(trim(h));
@@ -58,6 +59,7 @@ bool CsvReader::read_line() {
         if (!got_any) return false;
         ++line_no_;
         unterminated_ = true;
+        current_ = line_;
         return true;
       }
     }
@@ -66,7 +68,12 @@ bool CsvReader::read_line() {
     const void* nl = std::memchr(start, '\n', buf_end_ - buf_pos_);
     if (nl != nullptr) {
       const auto n = static_cast<std::size_t>(static_cast<const char*>(nl) - start);
-      line_.append(start, n);
+      if (line_.empty()) {
+        current_ = {start, n};  // valid until the next read_line refills the buffer
+      } else {
+        line_.append(start, n);
+        current_ = line_;
+      }
       buf_pos_ += n + 1;
       ++line_no_;
       return true;
@@ -76,12 +83,12 @@ bool CsvReader::read_line() {
   }
 }
 
-std::vector<std::string_view> CsvReader::split(std::string_view line) const {
-  std::vector<std::string_view> fields;
+void CsvReader::split(std::string_view line) {
+  fields_.clear();
   for (;;) {
     const std::size_t comma = line.find(',');
-    fields.push_back(line.substr(0, comma));
-    if (comma == std::string_view::npos) return fields;
+    fields_.push_back(line.substr(0, comma));
+    if (comma == std::string_view::npos) return;
     line.remove_prefix(comma + 1);
   }
 }
@@ -89,9 +96,10 @@ std::vector<std::string_view> CsvReader::split(std::string_view line) const {
 bool CsvReader::next(std::span<double> values) {
   for (;;) {
     if (!read_line()) return false;
-    if (!trim(line_).empty()) break;  // blank lines carry nothing
+    if (!trim(current_).empty()) break;  // blank lines carry nothing
   }
-  const std::vector<std::string_view> fields = split(line_);
+  split(current_);
+  const std::vector<std::string_view>& fields = fields_;
   if (fields.size() != field_count_)
     fail("expected " + std::to_string(field_count_) + " fields, found " + std::to_string(fields.size()) +
          (fields.size() < field_count_ ? " (truncated line?)" : ""));

@@ -11,13 +11,14 @@ void DeadReckoner::update(const ImuSample& s, const LdvSample* ldv) {
   const double dt = s.t - cur_.t;
   NavState next;
   next.t = s.t;
-  next.q_b_n = attitude_update(cur_.q_b_n, coned_rotation(prev_sample_, s), extrapolated_mid_rates(cur_, prev_), dt);
+  const FrameRates mid = extrapolated_mid_rates(cur_, prev_);
+  next.q_b_n = attitude_update(cur_.q_b_n, coned_rotation(prev_sample_, s), mid, dt);
+  const Mat3 C = next.q_b_n.toRotationMatrix();
   if (ldv != nullptr && ldv->valid) {
-    const Mat3 C = next.q_b_n.toRotationMatrix();
-    const Vec3 accel_n = C * s.dv / dt + Vec3(0.0, 0.0, -normal_gravity(cur_.pos.lat, cur_.pos.h));
-    v_b_ = C.transpose() * ldv_velocity_n(ldv_, {ldv->v1, ldv->v2}, C, s.dtheta / dt, accel_n);
+    const Vec3 accel_b = s.dv / dt + mid.gravity_n.z() * C.row(2).transpose();  // C_n_b g_n; for the delay term only
+    v_b_ = ldv_.velocity_b({ldv->v1, ldv->v2}, s.dtheta / dt, accel_b);
   }
-  next.v_n = next.q_b_n * v_b_;
+  next.v_n = C * v_b_;
   next.pos = position_update(cur_.pos, cur_.v_n, next.v_n, dt);
   prev_ = cur_;
   cur_ = next;

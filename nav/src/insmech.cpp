@@ -4,8 +4,13 @@
 
 namespace ldvrig::nav {
 
+// earth_rate_n, transport_rate_n and normal_gravity from one sine and cosine of the latitude.
 FrameRates frame_rates(const Geodetic& p, const Vec3& v_n) {
-  return {earth_rate_n(p.lat), transport_rate_n(p, v_n), Vec3(0.0, 0.0, -normal_gravity(p.lat, p.h)), v_n};
+  const double s = std::sin(p.lat), c = std::cos(p.lat);
+  const EllipsoidAt e = ellipsoid_at(s, p.h);
+  const double rn = e.radii.normal + p.h;
+  return {Vec3(0.0, wgs84::kEarthRate * c, wgs84::kEarthRate * s),
+          Vec3(-v_n.y() / (e.radii.meridian + p.h), v_n.x() / rn, v_n.x() * (s / c) / rn), Vec3(0.0, 0.0, -e.gravity), v_n};
 }
 
 FrameRates extrapolated_mid_rates(const NavState& last, const NavState& before_last) {
@@ -39,11 +44,16 @@ Geodetic position_update(const Geodetic& p, const Vec3& v_prev, const Vec3& v_cu
   Geodetic out;
   out.h = p.h + 0.5 * (v_prev.z() + v_cur.z()) * dt;
   const double h_mid = 0.5 * (p.h + out.h);
-  const Radii r0 = radii_of_curvature(p.lat);
+  const double sin0 = std::sin(p.lat), cos0 = std::cos(p.lat);
+  const Radii r0 = radii_of_curvature_from_sin(sin0);
   out.lat = p.lat + 0.5 * (v_prev.y() + v_cur.y()) * dt / (r0.meridian + h_mid);
-  const double lat_mid = 0.5 * (p.lat + out.lat);
-  const Radii rm = radii_of_curvature(lat_mid);
-  out.lon = p.lon + 0.5 * (v_prev.x() + v_cur.x()) * dt / ((rm.normal + h_mid) * std::cos(lat_mid));
+  // The mid latitude's sine and cosine by the angle sum: d is at most microradians in an epoch,
+  // where cos d = 1 - d^2/2 and sin d = d - d^3/6 are exact in double; one sincos instead of two.
+  const double d = 0.5 * (out.lat - p.lat);
+  const double cos_d = 1.0 - 0.5 * d * d, sin_d = d - d * d * d / 6.0;
+  const double sin_mid = sin0 * cos_d + cos0 * sin_d, cos_mid = cos0 * cos_d - sin0 * sin_d;
+  const Radii rm = radii_of_curvature_from_sin(sin_mid);
+  out.lon = p.lon + 0.5 * (v_prev.x() + v_cur.x()) * dt / ((rm.normal + h_mid) * cos_mid);
   return out;
 }
 

@@ -4,17 +4,21 @@
 
 namespace ldvrig::nav {
 
-LdvModel::LdvModel(const LdvErrors& errors, double theta_d) : errors_(errors), theta_d_(theta_d) {}
+LdvModel::LdvModel(const LdvErrors& errors, double theta_d)
+    : errors_(errors),
+      theta_d_(theta_d),
+      c1_(std::cos(theta1())),
+      s1_(std::sin(theta1())),
+      c2_(std::cos(theta2())),
+      s2_(std::sin(theta2())) {}
 
 ProbeSpeeds LdvModel::probe_speeds(const Vec3& v_m) const {
   const double gain = 1.0 + errors_.scale;
-  return {gain * (v_m.y() * std::cos(theta1()) + v_m.z() * std::sin(theta1())),
-          gain * (v_m.y() * std::cos(theta2()) - v_m.z() * std::sin(theta2()))};
+  return {gain * (v_m.y() * c1_ + v_m.z() * s1_), gain * (v_m.y() * c2_ - v_m.z() * s2_)};
 }
 
 Vec2 LdvModel::velocity_m(const ProbeSpeeds& s) const {
-  const double c1 = std::cos(theta1()), s1 = std::sin(theta1());
-  const double c2 = std::cos(theta2()), s2 = std::sin(theta2());
+  const double c1 = c1_, s1 = s1_, c2 = c2_, s2 = s2_;
   const double gain = 1.0 + errors_.scale;
   // [v1; v2] = gain * [c1 s1; c2 -s2] [vy; vz]; determinant -(c1 s2 + c2 s1) = -sin(theta1 + theta2).
   const double det = -(c1 * s2 + c2 * s1);

@@ -28,15 +28,18 @@ ImuSample RecordFormat<ImuSample>::from(std::span<const double> v) {
 }
 std::string RecordFormat<ImuSample>::step_error(double dt, const ImuSample& r) {
   constexpr double kMaxStepS = 1.0, kMaxRateRadS = 2000.0 * kDeg, kMaxAccelMps2 = 100.0 * 9.80665;
-  std::ostringstream e;
-  if (dt > kMaxStepS) {
-    e << dt << " s after the sample before: an IMU interval of more than " << kMaxStepS << " s";
-  } else if (const double a = r.dtheta.cwiseAbs().maxCoeff(); a > kMaxRateRadS * dt) {  // per axis: a norm of 1e308 overflows
-    e << "an angle increment of " << a << " rad in " << dt << " s: beyond 2000 deg/s";
-  } else if (const double v = r.dv.cwiseAbs().maxCoeff(); v > kMaxAccelMps2 * dt) {
-    e << "a velocity increment of " << v << " m/s in " << dt << " s: beyond 100 g";
-  }
-  return e.str();
+  // The stream is made only for a sample that fails: this runs for every IMU sample of a drive.
+  const auto message = [](const auto&... parts) {
+    std::ostringstream e;
+    (e << ... << parts);
+    return e.str();
+  };
+  if (dt > kMaxStepS) return message(dt, " s after the sample before: an IMU interval of more than ", kMaxStepS, " s");
+  if (const double a = r.dtheta.cwiseAbs().maxCoeff(); a > kMaxRateRadS * dt)  // per axis: a norm of 1e308 overflows
+    return message("an angle increment of ", a, " rad in ", dt, " s: beyond 2000 deg/s");
+  if (const double v = r.dv.cwiseAbs().maxCoeff(); v > kMaxAccelMps2 * dt)
+    return message("a velocity increment of ", v, " m/s in ", dt, " s: beyond 100 g");
+  return {};
 }
 
 void RecordFormat<ImuSample>::to(const ImuSample& r, std::span<double> v) {

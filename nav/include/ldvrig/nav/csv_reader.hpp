@@ -35,14 +35,16 @@ class CsvReader {
   const std::filesystem::path& path() const { return path_; }
 
  private:
-  bool read_line();  // into line_, false at end of file
-  std::vector<std::string_view> split(std::string_view line) const;
+  bool read_line();  // into current_, false at end of file
+  void split(std::string_view line);  // into fields_
 
   std::filesystem::path path_;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
   std::vector<char> buffer_;
   std::size_t buf_pos_ = 0, buf_end_ = 0;
-  std::string line_;
+  std::string line_;             // a line that spans two reads of the buffer
+  std::string_view current_;     // the line just read: in buffer_ when it lies whole there (no copy), else line_
+  std::vector<std::string_view> fields_;  // of current_, kept between lines (no allocation per line)
   std::size_t line_no_ = 0;
   std::size_t field_count_ = 0;
   bool unterminated_ = false;  // the line just read ended at the end of the file, not at a newline

@@ -20,7 +20,7 @@ class DeadReckoner {
   const NavState& state() const { return cur_; }
 
  private:
-  LdvInstallation ldv_;
+  InstalledLdv ldv_;
   NavState cur_, prev_;
   ImuSample prev_sample_;
   Vec3 v_b_ = Vec3::Zero();

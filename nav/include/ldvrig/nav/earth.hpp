@@ -1,6 +1,8 @@
 #pragma once
 // The WGS-84 Earth: radii of curvature, normal gravity with height, Earth rate and transport
 // rate, all in the local level East-North-Up frame n.
+#include <cmath>
+
 #include "ldvrig/nav/rotation.hpp"
 
 namespace ldvrig::nav {
@@ -29,6 +31,20 @@ Radii radii_of_curvature(double lat);
 
 // Somigliana's normal gravity on the ellipsoid with the second-order free-air correction.
 double normal_gravity(double lat, double h);
+
+// The same two from the sine of the latitude, for the mechanization's hot path, which has it
+// already: one sine and cosine of the latitude serve every term of an epoch, and one square
+// root and one division both radii and gravity.
+struct EllipsoidAt {
+  Radii radii;
+  double gravity = 0.0;
+};
+EllipsoidAt ellipsoid_at(double sin_lat, double h);
+
+inline Radii radii_of_curvature_from_sin(double sin_lat) {
+  const double inv_w = 1.0 / std::sqrt(1.0 - wgs84::kEcc2 * (sin_lat * sin_lat));
+  return {wgs84::kSemiMajor * (1.0 - wgs84::kEcc2) * inv_w * inv_w * inv_w, wgs84::kSemiMajor * inv_w};
+}
 
 // Earth rate in n: (0, w cos L, w sin L).
 Vec3 earth_rate_n(double lat);

@@ -27,16 +27,42 @@ struct LdvVelocityJacobian {
   Vec3 delay;
 };
 
-// The IMU's velocity in n from one LDV sample (the IMU moving along Y_m, without side slip); rate_b: angular rate of b (gyro), accel_n:
-// acceleration in n (for the delay).
-Vec3 ldv_velocity_n(const LdvInstallation& ldv, const ProbeSpeeds& speeds, const Mat3& C_b_n, const Vec3& rate_b,
-                    const Vec3& accel_n);
-
 struct LdvVelocity {
   Vec3 v_n;
   LdvVelocityJacobian jacobian;
 };
-// The same with its Jacobian, for the filter.
+
+// An installation with its constant terms worked out once (the model's sines and cosines, C_m_b,
+// the beam plane in b): dead reckoning holds one for the whole drive.
+class InstalledLdv {
+ public:
+  explicit InstalledLdv(const LdvInstallation& ldv);
+
+  // The IMU's velocity in n from one LDV sample (the IMU moving along Y_m, without side slip);
+  // rate_b: angular rate of b (gyro), accel_n: acceleration in n (for the delay).
+  Vec3 velocity_n(const ProbeSpeeds& speeds, const Mat3& C_b_n, const Vec3& rate_b, const Vec3& accel_n) const;
+  // The same in b, with the acceleration in b (specific force plus gravity): dead reckoning's,
+  // which needs no rotation into n and back.
+  Vec3 velocity_b(const ProbeSpeeds& speeds, const Vec3& rate_b, const Vec3& accel_b) const;
+  // The same with its Jacobian, for the filter.
+  LdvVelocity velocity_with_jacobian(const ProbeSpeeds& speeds, const Mat3& C_b_n, const Vec3& rate_b,
+                                     const Vec3& accel_n) const;
+
+ private:
+  struct Frame;  // the LDV's own velocity in m, for one sample
+  Frame frame(const ProbeSpeeds& speeds) const;
+  Vec3 body_velocity_rate_b(const Vec3& v_b, const Vec3& rate_b, const Vec3& accel_b) const;
+  Vec3 imu_velocity_b(const Vec3& v_b, const Vec3& rate_b, const Vec3& accel_b) const;
+
+  LdvInstallation ldv_;
+  LdvModel model_;
+  Mat3 C_m_b_;
+  Mat3 beam_plane_b_;  // projects b-frame vectors onto the Y_m-Z_m plane that the beams see
+};
+
+// InstalledLdv's two, for one sample of an installation that changes from sample to sample.
+Vec3 ldv_velocity_n(const LdvInstallation& ldv, const ProbeSpeeds& speeds, const Mat3& C_b_n, const Vec3& rate_b,
+                    const Vec3& accel_n);
 LdvVelocity ldv_velocity_with_jacobian(const LdvInstallation& ldv, const ProbeSpeeds& speeds, const Mat3& C_b_n,
                                        const Vec3& rate_b, const Vec3& accel_n);
 
