@@ -249,12 +249,14 @@ class LdvCalibrationFilter final : public Navigator {
     const Mat12 Phi_ins = Mat12::Identity() + Fdt + 0.5 * Fdt * Fdt;
     const int t = layout_.track;
     // Phi P Phi' by its blocks: only the INS rows and the track's rows of Phi differ from I.
+    // Lazy (coefficient-wise) products: at these sizes Eigen's blocked GEMM spends more time
+    // packing its operands than multiplying them.
     MatX A = P_;
-    A.topRows<kCount>() = Phi_ins * P_.topRows<kCount>();
-    A.middleRows(t, 3) += track_.h_step * P_;
+    A.topRows<kCount>() = Phi_ins.lazyProduct(P_.topRows<kCount>());
+    A.middleRows(t, 3) += track_.h_step.lazyProduct(P_);
     P_ = A;
-    P_.leftCols<kCount>() = A.leftCols<kCount>() * Phi_ins.transpose();
-    P_.middleCols(t, 3) += A * track_.h_step.transpose();
+    P_.leftCols<kCount>() = A.leftCols<kCount>().lazyProduct(Phi_ins.transpose());
+    P_.middleCols(t, 3) += A.lazyProduct(track_.h_step.transpose());
     if (o_.smoother) {
       MatX Phi = MatX::Identity(layout_.n, layout_.n);
       Phi.topLeftCorner<kCount, kCount>() = Phi_ins;
