@@ -309,10 +309,9 @@ class LdvCalibrationFilter final : public Navigator {
   void dgps_update(const GnssFix& fix) {
     const double span = fix.t - last_update_t_;
     if (span > o_.max_interval_s + 1e-9) ++result_->outage_restarts;
-    const bool trusted = track_.has_prev && track_.longest_hold <= o_.max_ldv_hold_s;
+    const bool trusted = track_trusted();
     if (!trusted) ++result_->ldv_rows_skipped;
-    P_.block<3, 3>(layout_.track, layout_.track).diagonal().array() += track_.hold_variance;
-    track_.hold_variance = 0.0;
+    take_hold_variance();
     if (trusted && try_update(fix, true)) return;
     // Without the track's rows: an untrusted track, or one the gate refused. The track starts
     // afresh from the INS. A fix the INS alone accepts was refused for the track's sake: what the
@@ -383,7 +382,7 @@ class LdvCalibrationFilter final : public Navigator {
   // attitude (the transport rate carries a velocity error into the attitude), as good as the
   // LDV's, and the track, which takes its attitude from the INS, with it.
   void bridge_update(double t) {
-    if (!(track_.has_prev && track_.longest_hold <= o_.max_ldv_hold_s)) return;
+    if (!track_trusted()) return;
     MatX H = MatX::Zero(2, layout_.n);
     const VecX z = enu_offset(track_.position(), ins_.state().pos).head<2>();
     for (int k = 0; k < 2; ++k) {
@@ -391,9 +390,17 @@ class LdvCalibrationFilter final : public Navigator {
       H(k, layout_.track + k) = -1.0;
     }
     const MatX R = MatX::Identity(2, 2) * (2.0 * kTrackModelVar);
+    take_hold_variance();
+    if (update_with(H, z, R, t, true)) ++result_->bridge_updates;
+  }
+
+  // Whether the LDV covered the interval since the last update (no hold longer than allowed).
+  bool track_trusted() const { return track_.has_prev && track_.longest_hold <= o_.max_ldv_hold_s; }
+
+  // What the holds since the last update may have missed goes into the track's covariance, once.
+  void take_hold_variance() {
     P_.block<3, 3>(layout_.track, layout_.track).diagonal().array() += track_.hold_variance;
     track_.hold_variance = 0.0;
-    if (update_with(H, z, R, t, true)) ++result_->bridge_updates;
   }
 
   // One Kalman update, gated on the normalized innovation squared; false when the gate refuses it.

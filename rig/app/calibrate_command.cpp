@@ -87,6 +87,7 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   run.static_s = a.static_s.value_or(info.static_s);
   nav::CalibrationOptions fo = a.filter;
   fo.theta_d = info.theta_d;
+  fo.ldv_rate_hz = info.ldv_rate_hz;
   auto result = std::make_shared<nav::CalibrationResult>();
   rig::ProgressBar bar("calibrate", !global.quiet);
   const nav::NavRunResult nr = nav::run_navigation(a.drive, run, nav::ldv_calibration_navigator(a.drive, fo, result),
@@ -138,7 +139,8 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
                   {"update_interval_s", fo.update_interval_s},
                   {"gate_sigma", fo.gate_sigma},
                   {"static_s", run.static_s},
-                  {"theta_d_deg", fo.theta_d / kDeg}};
+                  {"theta_d_deg", fo.theta_d / kDeg},
+                  {"ldv_rate_hz", fo.ldv_rate_hz}};
   const nlohmann::json warnings = observability_warnings(r, a);
   j["warnings"] = warnings;
   j["calibrated"] = warnings.empty();

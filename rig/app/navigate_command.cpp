@@ -39,6 +39,7 @@ void navigate(const NavigateArgs& a, const GlobalOptions& global) {
   const nav::NavRunOptions run = run_options(info, a.static_s);
   nav::CalibrationOptions fo;
   fo.theta_d = info.theta_d;
+  fo.ldv_rate_hz = info.ldv_rate_hz;
   if (a.calib) fo.fixed_ldv = rig::read_calibration(*a.calib, info.theta_d);
 
   std::vector<nav::GnssOutage> outages;

@@ -367,6 +367,8 @@ TEST_F(BadInputs, DriveDescriptions) {
       {"theta_d of 90", {{"\"theta_d_deg\": 70.0", "\"theta_d_deg\": 90"}}, "key 'ldv.theta_d_deg' is 90 deg"},
       {"a wavelength of 0", {{"\"wavelength_m\": 5.32e-07", "\"wavelength_m\": 0"}}, "key 'ldv.wavelength_m' is 0 m"},
       {"a negative static period", {{"\"static_s\": 120.0", "\"static_s\": -5"}}, "key 'static_s' is -5 s: it must be 1 .. 86400 s"},
+      {"an LDV rate of 0", {{"\"ldv\": 100.0", "\"ldv\": 0"}}, "key 'rates_hz.ldv' is 0 Hz: it must be 1 .. 100000 Hz"},
+      {"an LDV rate as text", {{"\"ldv\": 100.0", "\"ldv\": \"fast\""}}, "key 'rates_hz.ldv' must be a finite number"},
       {"ldv as text", {{"\"ldv\": {", "\"ldv\": \"x\", \"ldv_was\": {"}}, "key 'ldv' must be an object, found \"x\""},
       {"another format", {{"\"ldvrig-drive\"", "\"somebody-else\""}}, "key 'format' is \"somebody-else\", not \"ldvrig-drive\""},
       {"a version this ldvrig does not read", {{"\"format_version\": 1", "\"format_version\": 2"}},

@@ -111,15 +111,18 @@ TEST_F(Cli, DrWithTheTrueParametersBeatsTheDesignValues) {
 }
 
 TEST_F(Cli, BadInputEndsWithExitCode2AndSaysWhatToFix) {
-  // A truncated drive: the IMU file cut mid-line.
+  // A truncated drive: the IMU file cut mid-line, after the third field of a line half-way down
+  // (cut at a byte count, it would fall wherever the simulator's digits put it).
   const auto bad = scratch_.path() / "bad";
   std::filesystem::copy(drive(), bad);
   const std::string imu = slurp(bad / "imu.csv");
-  std::ofstream(bad / "imu.csv", std::ios::trunc) << imu.substr(0, imu.size() / 2);
+  std::size_t cut = imu.find('\n', imu.size() / 2);
+  for (int field = 0; field < 3; ++field) cut = imu.find(',', cut + 1);
+  std::ofstream(bad / "imu.csv", std::ios::trunc) << imu.substr(0, cut);
   Result r = run_ldvrig("-q dr " + bad.string() + " --out " + (scratch_.path() / "x.json").string(), scratch_.path());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("imu.csv:"));
-  EXPECT_THAT(r.err, HasSubstr("expected 7 fields"));
+  EXPECT_THAT(r.err, HasSubstr("expected 7 fields, found 3 (truncated line?)"));
 
   const auto calib = scratch_.path() / "calib.json";
   std::ofstream(calib) << R"({"phi_mz_deg": 0.1, "dtheta1_deg": "x"})";
@@ -162,6 +165,16 @@ TEST_F(Cli, CalibrateWritesTheKeysAndTheConvergenceSeries) {
                                (scratch_.path() / "dr.json").string(), scratch_.path());
   EXPECT_EQ(dr.exit_code, 0) << dr.err;
   EXPECT_EQ(json_at(scratch_.path() / "dr.json")["imu_biases"], "none: the alignment's own estimates");
+  // The LDV's rate, at which the track integrates the probes' noise, is the drive's own.
+  EXPECT_EQ(j["options"]["ldv_rate_hz"], json_at(drive() / "drive.json")["rates_hz"]["ldv"]);
+  const auto other = scratch_.path() / "at-50-hz";
+  std::filesystem::copy(drive(), other);
+  nlohmann::json info = json_at(other / "drive.json");
+  info["rates_hz"]["ldv"] = 50.0;
+  std::ofstream(other / "drive.json", std::ios::trunc) << info.dump(2);
+  const Result at50 = run_ldvrig("-q calibrate " + other.string() + " --out " + (scratch_.path() / "c50.json").string(), scratch_.path());
+  ASSERT_EQ(at50.exit_code, 0) << at50.err;
+  EXPECT_EQ(json_at(scratch_.path() / "c50.json")["options"]["ldv_rate_hz"], 50.0);
 }
 
 TEST_F(Cli, NavigateBridgesAnOutageAndScoresIt) {

@@ -88,6 +88,7 @@ DriveInfo read_drive_info(const std::filesystem::path& dir) {
   // Open at both ends: at 0 or 90 deg the probes see no forward speed, and the model divides by it.
   info.theta_d = number_in(j, "ldv.theta_d_deg", info.theta_d / kDeg, 1.0, 89.0, file, " deg") * kDeg;
   number_in(j, "ldv.wavelength_m", nav::kWavelengthM, 1e-7, 1e-5, file, " m");
+  info.ldv_rate_hz = number_in(j, "rates_hz.ldv", info.ldv_rate_hz, 1.0, 100000.0, file, " Hz");
   if (has_key(j, "truth.ldv", file)) {
     nav::LdvErrors e;
     e.phi_mz = number_in(j, "truth.ldv.phi_mz_deg", std::nullopt, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, file, " deg") * kDeg;

@@ -60,7 +60,7 @@ struct CalibrationOptions {
   double covariance_interval_s = 0.1; // covariance propagation step
   double gate_sigma = 3.72;           // gate on NIS at the chi-square quantile of this normal sigma (p = 0.9999)
   double ldv_noise_mps = 0.003;       // per probe and sample
-  double ldv_rate_hz = 100.0;         // the LDV's sample rate (its noise integrates into the track)
+  double ldv_rate_hz = 100.0;         // the LDV's sample rate (its noise integrates into the track): the drive's rates_hz.ldv
   double ldv_model_mps_rthz = 1e-4;   // what the linear model of the track misses, as velocity white noise
   double max_ldv_hold_s = 0.2;        // longest run of invalid LDV samples the track bridges by holding its velocity
   ImuSpec imu;                        // process noise and bias priors

@@ -19,6 +19,7 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& config, const nav
 struct DriveInfo {
   double static_s = 780.0;
   double theta_d = nav::kDesignInclinationRad;
+  double ldv_rate_hz = 100.0;  // rates_hz.ldv: the calibration's track integrates the probes' noise at it
   std::optional<nav::LdvErrors> truth_ldv;  // simulated drives only
 };
 
