@@ -10,6 +10,7 @@ if [[ "${1:-}" == "--scenario" ]]; then scenario="$2"; shift 2; fi
 seeds=("$@")
 [[ ${#seeds[@]} -gt 0 ]] || seeds=(1 2 3 4 5 6 7 8 9 10)
 out="out/paper-seeds-$scenario"
+mkdir -p "$out"
 for seed in "${seeds[@]}"; do
   ./build/release/rig/ldvrig -q paper --scenario "$scenario" --seed "$seed" --out "$out/seed$seed" > "$out-seed$seed.log" 2>&1 \
     || { cat "$out-seed$seed.log"; exit 1; }
