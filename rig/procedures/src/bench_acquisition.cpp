@@ -1,5 +1,6 @@
 #include "ldvrig/rig/procedures/bench_acquisition.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -46,6 +47,17 @@ struct Stats {
 };
 
 // The least-squares slope of readings against their times.
+// The belt's speed at time t, linear between the readings around it (the nearest outside them).
+double belt_speed_at(const std::vector<std::pair<double, double>>& readings, double t) {
+  if (readings.empty()) return 0.0;
+  const auto after = std::lower_bound(readings.begin(), readings.end(), std::pair{t, -1e300});
+  if (after == readings.begin()) return after->second;
+  if (after == readings.end()) return readings.back().second;
+  const auto& [ta, a] = *(after - 1);
+  const auto& [tb, b] = *after;
+  return tb > ta ? a + (b - a) * (t - ta) / (tb - ta) : b;
+}
+
 struct Trend {
   double n = 0, st = 0, sx = 0, stt = 0, stx = 0;
   void add(double t, double x) {
@@ -163,6 +175,7 @@ PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
   Stats belt, tilt, rotation, v1, v2;
   Trend belt_trend;
   std::vector<fw::TimedFrame> frames;
+  std::vector<std::pair<double, double>> belt_readings;  // (time, speed)
   while (monotonic_seconds() < t1) {
     throw_if_interrupted();
     const double t = monotonic_seconds();
@@ -170,6 +183,7 @@ PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
                  ro = bench_.stage().encoder(StageAxis::kRotation);
     belt.add(b);
     belt_trend.add(t - t0, b);
+    belt_readings.emplace_back(t, b);
     tilt.add(ti);
     rotation.add(ro);
     encoders_out_->write(fmt::format("{},{:.6f},{:.6f},{:.5f},{:.5f}\n", c.index, t, b, ti / kDeg, ro / kDeg));
@@ -178,6 +192,9 @@ PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
     std::this_thread::sleep_for(4ms);  // the encoders' sampling period
   }
   drain(c.index, &frames);
+  // The belt's speed where each frame was taken: the belt's ripple and settling move the encoder
+  // and both probes alike, and averaged at other instants they would differ by them.
+  Stats belt_at_frames;
   for (const fw::TimedFrame& t : frames) {
     if (t.host_time_s < t0 || t.host_time_s > t1) continue;
     ++c.frames;
@@ -188,10 +205,11 @@ PoseCapture BenchAcquisition::dwell(const nav::PlanPose& planned) {
     }
     v1.add(half_lambda_ * t.frame.doppler1_hz());
     v2.add(half_lambda_ * t.frame.doppler2_hz());
+    belt_at_frames.add(belt_speed_at(belt_readings, t.host_time_s));
   }
   if (c.frames == 0) throw std::runtime_error(ldv_.describe() + ": no frames in the dwell at pose " + std::to_string(c.index));
   nav::BenchObservation& o = c.observation;
-  o.pose = {belt.mean(), tilt.mean(), rotation.mean()};
+  o.pose = {belt_at_frames.n > 0 ? belt_at_frames.mean() : belt.mean(), tilt.mean(), rotation.mean()};
   o.v1 = v1.mean();
   o.v2 = v2.mean();
   // The probes' own noise, and the encoder's: the belt's ripple and settling move the encoder and
