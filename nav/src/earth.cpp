@@ -18,8 +18,7 @@ EllipsoidAt ellipsoid_at(double sin_lat, double h) {
   const double s2 = sin_lat * sin_lat;
   const double inv_w = 1.0 / std::sqrt(1.0 - wgs84::kEcc2 * s2);
   const double g0 = kGammaEquator * (1.0 + kSomiglianaK * s2) * inv_w;
-  return {{a * (1.0 - wgs84::kEcc2) * inv_w * inv_w * inv_w, a * inv_w},
-          g0 * (1.0 - 2.0 / a * (1.0 + f + m - 2.0 * f * s2) * h + 3.0 * h * h / (a * a))};
+  return {radii_from_inverse_w(inv_w), g0 * (1.0 - 2.0 / a * (1.0 + f + m - 2.0 * f * s2) * h + 3.0 * h * h / (a * a))};
 }
 
 Vec3 earth_rate_n(double lat) {

@@ -46,7 +46,6 @@ struct Stats {
   double white_sem() const { return n > 1 ? std::sqrt(sum_diff_sq / (2.0 * (n - 1)) / n) : 0.0; }
 };
 
-// The least-squares slope of readings against their times.
 // The belt's speed at time t, linear between the readings around it (the nearest outside them).
 double belt_speed_at(const std::vector<std::pair<double, double>>& readings, double t) {
   if (readings.empty()) return 0.0;
@@ -58,6 +57,7 @@ double belt_speed_at(const std::vector<std::pair<double, double>>& readings, dou
   return tb > ta ? a + (b - a) * (t - ta) / (tb - ta) : b;
 }
 
+// The least-squares slope of readings against their times.
 struct Trend {
   double n = 0, st = 0, sx = 0, stt = 0, stx = 0;
   void add(double t, double x) {

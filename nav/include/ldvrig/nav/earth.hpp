@@ -41,9 +41,12 @@ struct EllipsoidAt {
 };
 EllipsoidAt ellipsoid_at(double sin_lat, double h);
 
-inline Radii radii_of_curvature_from_sin(double sin_lat) {
-  const double inv_w = 1.0 / std::sqrt(1.0 - wgs84::kEcc2 * (sin_lat * sin_lat));
+// Both radii from 1 / sqrt(1 - e^2 sin^2 L), which gravity shares.
+inline Radii radii_from_inverse_w(double inv_w) {
   return {wgs84::kSemiMajor * (1.0 - wgs84::kEcc2) * inv_w * inv_w * inv_w, wgs84::kSemiMajor * inv_w};
+}
+inline Radii radii_of_curvature_from_sin(double sin_lat) {
+  return radii_from_inverse_w(1.0 / std::sqrt(1.0 - wgs84::kEcc2 * (sin_lat * sin_lat)));
 }
 
 // Earth rate in n: (0, w cos L, w sin L).
