@@ -19,6 +19,7 @@ add_executable(ldvrig
   app/bench_commands.cpp
   app/calibrate_command.cpp
   app/ldv_commands.cpp
+  app/hidden_passwords.cpp
   app/main.cpp
   app/modbus_command.cpp
   app/nav_commands.cpp
@@ -28,6 +29,7 @@ add_executable(ldvrig
   app/procedure_commands.cpp
   app/progress_bar.cpp
   app/results_command.cpp
+  app/results_databases.cpp
   app/sim_bench_command.cpp
   app/sim_drive_command.cpp
   app/station_check_command.cpp

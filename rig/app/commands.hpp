@@ -11,6 +11,8 @@
 #include "ldvrig/nav/navigation_run.hpp"
 #include "ldvrig/nav/scenario.hpp"
 #include "ldvrig/rig/nav_files/drive_metadata.hpp"
+#include "ldvrig/rig/records/result_store.hpp"
+#include "ldvrig/rig/records/result_sync.hpp"
 
 namespace ldvrig::app {
 
@@ -42,6 +44,15 @@ void add_navigate_command(CLI::App& app, const GlobalOptions& global);
 
 // Where results go unless --db says otherwise: $XDG_DATA_HOME/ldvrig/results.db (~/.local/share/...).
 std::filesystem::path default_results_db();
+// A results database to read: a PostgreSQL name, or a file that must already be a SQLite database.
+std::unique_ptr<rig::ResultStore> open_existing_store(const std::string& db);
+// A results database to write to: a PostgreSQL name, or a SQLite file (its folder made).
+std::unique_ptr<rig::ResultStore> open_store_for_writing(const std::string& db);
+// A database as ldvrig shows it: a file's absolute path, a PostgreSQL name without its password.
+std::string shown_database(const std::string& db);
+// results sync: every finished run of from that to lacks, uploaded; progress on stderr where asked.
+// Throws, saying how far it got, when it cannot finish.
+rig::SyncReport sync_databases(const std::string& from, const std::string& to, bool progress);
 
 // A procedure ended FAIL, ERROR or ABORTED: main() exits with its code (the summary is printed).
 struct ProcedureOutcome {

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "commands.hpp"
+#include "hidden_passwords.hpp"
 #include "ldvrig/rig/bench/interrupt.hpp"
 #include "ldvrig/rig/files/utf8.hpp"
 #include "ldvrig/version.hpp"
@@ -56,6 +57,7 @@ void refuse_arguments_that_are_not_utf8(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   refuse_arguments_that_are_not_utf8(argc, argv);
+  const std::vector<std::string> args = ldvrig::app::hide_passwords(argc, argv);  // argv, ps and records: none
   run_under_umockdev_if_emulating_usb(argc, argv);
   ldvrig::app::GlobalOptions global;
   for (int i = 0; i < argc; ++i) global.command_line += (i ? " " : "") + std::string(argv[i]);
@@ -90,7 +92,8 @@ int main(int argc, char** argv) {
 
   ldvrig::rig::install_interrupt_handlers();
   try {
-    app.parse(argc, argv);
+    std::vector<std::string> reversed(args.rbegin(), args.rend() - 1);  // CLI11's order, without the program
+    app.parse(reversed);
   } catch (const ldvrig::rig::Aborted& e) {
     std::fprintf(stderr, "ldvrig: aborted: %s; the bench, where one was in use, was brought to rest, and no output was left half-written\n", e.what());
     return 3;

@@ -10,6 +10,7 @@
 #include "ldvrig/rig/bench/certificates.hpp"
 #include "ldvrig/rig/procedures/procedure_needs.hpp"
 #include "ldvrig/rig/procedures/procedures.hpp"
+#include "ldvrig/rig/records/database_name.hpp"
 #include "progress_bar.hpp"
 #include "simulated_ldv_bench.hpp"
 
@@ -24,7 +25,8 @@ struct ProcedureArgs {
   std::optional<std::filesystem::path> station;
   bool sim = false;
   std::optional<std::string> serial;
-  std::filesystem::path plan, limits = kFixtures / "limits" / "fat-limits.toml", out, db = default_results_db();
+  std::filesystem::path plan, limits = kFixtures / "limits" / "fat-limits.toml", out;
+  std::optional<std::string> db, shared_db;  // default: the station's [results], else default_results_db()
   std::string operator_name = std::getenv("USER") ? std::getenv("USER") : "unknown";
   std::optional<std::filesystem::path> calib, sim_config;
   std::optional<double> time_limit_s;
@@ -40,7 +42,11 @@ void add_procedure_options(CLI::App* cmd, ProcedureArgs& a) {
   cmd->add_option("--plan", a.plan, "Bench plan (TOML)")->check(CLI::ExistingFile)->capture_default_str();
   cmd->add_option("--limits", a.limits, "Limits file (TOML)")->check(CLI::ExistingFile)->capture_default_str();
   cmd->add_option("--out", a.out, "Folder for the record, the raw captures and the report")->required();
-  cmd->add_option("--db", a.db, "Results database (SQLite)")->capture_default_str();
+  cmd->add_option("--db", a.db, "Results database: a SQLite file or a PostgreSQL URI (default: the station's [results] db,\n"
+                                "else " + default_results_db().string() + ")");
+  cmd->add_option("--shared-db", a.shared_db, "The factory's shared results database (PostgreSQL), which the run is synced to once\n"
+                                              "it has ended (default: the station's [results] shared); the run is kept locally\n"
+                                              "whether or not that succeeds");
   cmd->add_option("--operator", a.operator_name, "Who runs the test, for the record")->capture_default_str();
   cmd->add_option("--time-limit-s", a.time_limit_s, "End the run as TIMEOUT past this long")->check(CLI::PositiveNumber);
   cmd->add_flag("--allow-expired-station", a.allow_expired_station,
@@ -62,6 +68,25 @@ void print_summary(const rig::ProcedureResult& r, const std::string& verdict) {
   if (!r.calibration.empty()) fmt::print("calib:    {}\n", r.calibration.string());
 }
 
+// A database named in the station file: a file relative to the station file's folder.
+std::string station_database(const std::string& name, const rig::StationConfig& station, const std::string& fallback) {
+  if (name.empty()) return fallback;
+  if (rig::is_postgres_name(name) || std::filesystem::path(name).is_absolute()) return name;
+  return (station.file.parent_path() / name).string();
+}
+
+// After the run: its record is safe in the station's own database whatever the shared one does.
+void sync_after_run(const std::string& db, const std::string& shared) {
+  try {
+    const rig::SyncReport r = sync_databases(db, shared, false);
+    fmt::print("synced:   {} ({} run{} uploaded)\n", rig::without_password(shared), r.uploaded, r.uploaded == 1 ? "" : "s");
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "ldvrig: warning: the run is kept in {} but not synced to the shared database: {}\n"
+                       "  ldvrig results sync --db {} --to {} uploads it later\n",
+               shown_database(db), e.what(), shown_database(db), rig::without_password(shared));
+  }
+}
+
 // Opens the bench and the LDV (real or simulated), runs the procedure, prints the summary, and
 // turns the outcome into the exit code.
 void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const std::string& verdict_label,
@@ -77,8 +102,9 @@ void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const st
   const rig::TestLimits limits = rig::TestLimits::load(a.limits);
   rig::check_certificates(station, rig::utc_now(), a.allow_expired_station);
   rig::check_before_moving(needs(plan), plan, limits, station);  // the files first: before the database, the LDV, the bench
-  std::filesystem::create_directories(a.db.parent_path().empty() ? "." : a.db.parent_path());
-  const std::unique_ptr<rig::ResultStore> store = rig::open_sqlite_store(a.db);
+  const std::string db = a.db ? *a.db : station_database(station.results_db, station, default_results_db().string());
+  const std::string shared = a.shared_db ? *a.shared_db : station_database(station.results_shared, station, "");
+  const std::unique_ptr<rig::ResultStore> store = open_store_for_writing(db);
   fw::UsbContext usb;
   fw::LdvDevice ldv(usb, a.serial);
   rig::BenchSession session(station);
@@ -88,8 +114,9 @@ void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const st
   const rig::ProcedureResult r = procedure(setup);
   bar.finish();
   print_summary(r, verdict_label);
-  fmt::print("database: {} (run {})\n", std::filesystem::absolute(a.db).string(), r.run_id);
+  fmt::print("database: {} (run {})\n", shown_database(db), r.run_id);
   std::fflush(stdout);
+  if (!shared.empty()) sync_after_run(db, shared);
   if (r.outcome != rig::TestOutcome::kPass) throw ProcedureOutcome(rig::exit_code(r.outcome));
 }
 

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "ldvrig/rig/files/whole_file.hpp"
+#include "ldvrig/rig/records/database_name.hpp"
 #include "ldvrig/rig/records/record_check.hpp"
 #include "ldvrig/rig/records/result_store.hpp"
 
@@ -15,7 +16,7 @@ namespace ldvrig::app {
 namespace {
 
 struct ResultsArgs {
-  std::filesystem::path db = default_results_db();
+  std::string db = default_results_db().string();
   rig::RunFilter filter;
   bool json = false;
   std::string run_id, format = "csv";
@@ -46,8 +47,10 @@ const CLI::Validator kUntil(
     },
     "ISO 8601");
 
+constexpr const char* kDbHelp = "Results database: a SQLite file, or a PostgreSQL URI (postgresql://user@host/db, service=NAME)";
+
 void add_filter_options(CLI::App* cmd, ResultsArgs& a) {
-  cmd->add_option("--db", a.db, "Results database (SQLite)")->capture_default_str();
+  cmd->add_option("--db", a.db, kDbHelp)->capture_default_str();
   cmd->add_option("--serial", a.filter.serial, "Only this DUT serial number");
   cmd->add_option("--station", a.filter.station, "Only this station id");
   cmd->add_option("--outcome", a.filter.outcome, "Only this outcome")->check(CLI::IsMember({"PASS", "FAIL", "ERROR", "TIMEOUT", "ABORTED"}));
@@ -60,14 +63,18 @@ nlohmann::json run_json(const rig::RunSummary& r) {
   return {{"id", r.info.id}, {"kind", r.info.kind}, {"dut_serial", r.info.dut_serial}, {"station_id", r.info.station_id},
           {"operator", r.info.operator_name}, {"started", r.info.started}, {"ended", r.ended},
           {"outcome", r.outcome.empty() ? "(running or interrupted)" : r.outcome}, {"ended_because", r.ended_because},
-          {"record", r.info.record_path}};
+          {"record", r.info.record_path}, {"plan", r.info.plan}, {"limits", r.info.limits}, {"synced_to", r.synced_to}};
 }
 
 // A database written by an older ldvrig may hold text that is not UTF-8: shown with U+FFFD rather
 // than failing the whole listing.
 std::string as_text(const nlohmann::json& j) { return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace); }
 
-std::unique_ptr<rig::ResultStore> open_existing(const std::filesystem::path& db) {
+}  // namespace
+
+std::unique_ptr<rig::ResultStore> open_existing_store(const std::string& name) {
+  if (rig::is_postgres_name(name)) return rig::open_postgres_store(name);
+  const std::filesystem::path db(name);
   if (!std::filesystem::exists(db)) throw std::runtime_error(db.string() + ": no results database (a fat or checkout run makes one; --db names another)");
   // Reading results never turns another file into a database: it must already be one.
   if (!std::filesystem::is_regular_file(db)) throw std::runtime_error(db.string() + ": not a file, so not a results database");
@@ -80,7 +87,7 @@ std::unique_ptr<rig::ResultStore> open_existing(const std::filesystem::path& db)
   return rig::open_sqlite_store(db);
 }
 
-
+namespace {
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;  // RFC 4180: these need quotes
@@ -91,8 +98,9 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
-void add_results_command(CLI::App& app, const GlobalOptions&) {
-  CLI::App* results = app.add_subcommand("results", "The results database: list runs, show one, export measurements, verify a record against its captures");
+void add_results_command(CLI::App& app, const GlobalOptions& global) {
+  CLI::App* results = app.add_subcommand("results", "The results database: list runs, show one, export measurements, verify a record against its\n"
+                                                "captures, sync a station's runs into the factory's database, statistics and the fleet report");
   results->require_subcommand(1);
 
   auto la = std::make_shared<ResultsArgs>();
@@ -100,7 +108,7 @@ void add_results_command(CLI::App& app, const GlobalOptions&) {
   add_filter_options(list, *la);
   list->add_flag("--json", la->json, "Print JSON");
   list->callback([la] {
-    const auto store = open_existing(la->db);
+    const auto store = open_existing_store(la->db);
     const auto runs = store->runs(la->filter);
     if (la->json) {
       nlohmann::json j = nlohmann::json::array();
@@ -108,25 +116,33 @@ void add_results_command(CLI::App& app, const GlobalOptions&) {
       fmt::print("{}\n", as_text(j));
       return;
     }
-    fmt::print("{:<44} {:<9} {:<14} {:<12} {:<21} {}\n", "run", "kind", "DUT", "station", "started", "outcome");
-    for (const auto& r : runs)
-      fmt::print("{:<44} {:<9} {:<14} {:<12} {:<21} {}\n", r.info.id, r.info.kind, r.info.dut_serial, r.info.station_id, r.info.started,
-                 r.outcome.empty() ? "(unfinished)" : r.outcome);
-    fmt::print("{} runs\n", runs.size());
+    // A station's own database says which runs are not yet in a shared one; the shared one, where each came from.
+    const bool local = !rig::is_postgres_name(la->db);
+    std::size_t unsynced = 0;
+    fmt::print("{:<44} {:<9} {:<14} {:<12} {:<21} {:<13} {}\n", "run", "kind", "DUT", "station", "started", "outcome", local ? "synced" : "");
+    for (const auto& r : runs) {
+      const bool finished = !r.outcome.empty();
+      unsynced += finished && r.synced_to.empty() ? 1 : 0;
+      fmt::print("{:<44} {:<9} {:<14} {:<12} {:<21} {:<13} {}\n", r.info.id, r.info.kind, r.info.dut_serial, r.info.station_id,
+                 r.info.started, finished ? r.outcome : "(unfinished)", !local ? "" : !finished ? "-" : r.synced_to.empty() ? "no" : "yes");
+    }
+    fmt::print("{} runs", runs.size());
+    if (local) fmt::print("; {} finished run{} not yet synced to a shared database", unsynced, unsynced == 1 ? "" : "s");
+    fmt::print("\n");
   });
 
   auto sa = std::make_shared<ResultsArgs>();
   CLI::App* show = results->add_subcommand("show", "Show one run: its phases and measurements");
   show->add_option("run", sa->run_id, "Run id (from results list)")->required();
-  show->add_option("--db", sa->db, "Results database (SQLite)")->capture_default_str();
+  show->add_option("--db", sa->db, kDbHelp)->capture_default_str();
   show->add_flag("--json", sa->json, "Print JSON");
   show->callback([sa] {
-    const auto store = open_existing(sa->db);
+    const auto store = open_existing_store(sa->db);
     rig::RunFilter all;
     std::optional<rig::RunSummary> run;
     for (const auto& r : store->runs(all))
       if (r.info.id == sa->run_id) run = r;
-    if (!run) throw std::runtime_error(sa->db.string() + ": no run '" + sa->run_id + "'");
+    if (!run) throw std::runtime_error(shown_database(sa->db) + ": no run '" + sa->run_id + "'");
     nlohmann::json j = run_json(*run);
     for (const rig::PhaseRecord& p : store->phases(sa->run_id)) {
       nlohmann::json ms = nlohmann::json::array();
@@ -159,17 +175,17 @@ void add_results_command(CLI::App& app, const GlobalOptions&) {
   auto* run_opt = verify->add_option("run", va->run_id, "Run id (from results list)");
   auto* record_opt = verify->add_option("--record", *record, "A record.json, wherever it is now")->check(CLI::ExistingFile);
   run_opt->excludes(record_opt);
-  verify->add_option("--db", va->db, "Results database (SQLite)")->capture_default_str();
+  verify->add_option("--db", va->db, kDbHelp)->capture_default_str();
   verify->add_flag("--json", va->json, "Print JSON");
   verify->callback([va, record] {
     std::filesystem::path file;
     if (*record) {
       file = **record;
     } else if (!va->run_id.empty()) {
-      const auto store = open_existing(va->db);
+      const auto store = open_existing_store(va->db);
       for (const auto& r : store->runs({}))
         if (r.info.id == va->run_id) file = r.info.record_path;
-      if (file.empty()) throw std::runtime_error(va->db.string() + ": no run '" + va->run_id + "'");
+      if (file.empty()) throw std::runtime_error(shown_database(va->db) + ": no run '" + va->run_id + "'");
     } else {
       throw std::invalid_argument("say which record: a run id or --record FILE");
     }
@@ -187,13 +203,36 @@ void add_results_command(CLI::App& app, const GlobalOptions&) {
     if (bad > 0) throw ProcedureOutcome{1};
   });
 
+  auto ya = std::make_shared<ResultsArgs>();
+  auto to = std::make_shared<std::string>();
+  CLI::App* sync = results->add_subcommand(
+      "sync", "Upload the finished runs of a station's database (--db) that the shared one (--to) lacks: each run whole,\n"
+              "in one transaction, or not at all. Idempotent (a second sync uploads nothing) and resumable (a sync cut\n"
+              "short is finished by the next). Unfinished runs are not uploaded. Exit 0 done, 2 when it could not finish.");
+  sync->add_option("--db", ya->db, kDbHelp)->capture_default_str();
+  sync->add_option("--to", *to, "The shared database: a PostgreSQL URI (postgresql://station@host/results) or a SQLite file")->required();
+  sync->add_flag("--json", ya->json, "Print JSON");
+  sync->callback([ya, to, &global] {
+    if (shown_database(ya->db) == shown_database(*to)) throw std::invalid_argument("--to names the database --db names: sync needs two");
+    const rig::SyncReport r = sync_databases(ya->db, *to, !global.quiet && !ya->json);
+    if (ya->json) {
+      fmt::print("{}\n", nlohmann::json{{"from", shown_database(ya->db)}, {"to", shown_database(*to)}, {"uploaded", r.uploaded},
+                                        {"already_there", r.already_there}, {"synced_before", r.before}, {"unfinished", r.unfinished}}
+                             .dump(2));
+      return;
+    }
+    fmt::print("{} -> {}: {} uploaded, {} already there, {} synced before{}\n", shown_database(ya->db), shown_database(*to), r.uploaded,
+               r.already_there, r.before,
+               r.unfinished ? fmt::format("; {} unfinished (running, or ended by a crash) not uploaded", r.unfinished) : "");
+  });
+
   auto ea = std::make_shared<ResultsArgs>();
   CLI::App* exp = results->add_subcommand("export", "Export the measurements of the runs that pass the filters, as CSV or JSON");
   add_filter_options(exp, *ea);
   exp->add_option("--format", ea->format, "csv or json")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
   exp->add_option("--out", ea->out, "Output file (default: standard output)");
   exp->callback([ea] {
-    const auto store = open_existing(ea->db);
+    const auto store = open_existing_store(ea->db);
     std::string text;
     nlohmann::json j = nlohmann::json::array();
     if (ea->format == "csv") text = "run,kind,dut_serial,station_id,started,run_outcome,phase,measurement,value,unit,low,high,outcome\n";

@@ -113,6 +113,10 @@ StationConfig read_station(const TomlReader& r) {
   wait("belt_band_mps", w.belt_band_mps, 1e-4, 1.0);
   wait("belt_window_s", w.belt_window_s, 0.0, 10.0);
   wait("belt_timeout_s", w.belt_timeout_s, 1.0, 3600.0);
+  c.results_db = r.text("results.db", "");
+  c.results_shared = r.text("results.shared", "");
+  if (!c.results_shared.empty() && c.results_shared == c.results_db)
+    r.fail("results.shared", "is the station's own database (results.db): the shared one is another, which runs are synced to");
   for (std::size_t i = 0, n = r.tables("certificates"); i < n; ++i) {
     const std::string key = fmt::format("certificates[{}]", i);
     c.certificates.push_back({r.text(key + ".instrument"), r.text(key + ".id"), r.date(key + ".due")});

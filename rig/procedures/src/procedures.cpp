@@ -107,6 +107,7 @@ Traceability trace_of(const ProcedureSetup& s) {
   t.station_id = s.bench.config().id;
   t.operator_name = s.operator_name;
   t.command_line = s.command_line;
+  t.plan = s.plan.name + " " + s.plan.version;
   t.dut = identity_json(s.ldv.identity());
   t.station = station_json(s.bench.config());
   return t;

@@ -46,6 +46,8 @@ TestRun::TestRun(std::string kind, Traceability trace, const TestLimits& limits,
   info_.id = new_run_id(kind, trace.dut_serial);
   info_.software = software_json().dump();
   info_.record_path = std::filesystem::absolute(record_path()).string();
+  info_.plan = trace.plan;
+  info_.limits = limits.name + " " + limits.version;
   record_ = {{"format", "ldvrig-test-record"},
              {"format_version", 1},
              {"id", info_.id},

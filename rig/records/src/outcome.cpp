@@ -25,6 +25,19 @@ const char* to_string(PhaseOutcome o) {
   return "?";
 }
 
+MeasurementOutcome measurement_outcome_from(const std::string& s) {
+  for (auto o : {MeasurementOutcome::kPass, MeasurementOutcome::kMarginal, MeasurementOutcome::kFail, MeasurementOutcome::kUnset,
+                 MeasurementOutcome::kSkipped})
+    if (s == to_string(o)) return o;
+  return MeasurementOutcome::kUnset;
+}
+
+PhaseOutcome phase_outcome_from(const std::string& s) {
+  for (auto o : {PhaseOutcome::kPass, PhaseOutcome::kFail, PhaseOutcome::kSkip, PhaseOutcome::kError})
+    if (s == to_string(o)) return o;
+  return PhaseOutcome::kError;
+}
+
 const char* to_string(TestOutcome o) {
   switch (o) {
     case TestOutcome::kPass: return "PASS";

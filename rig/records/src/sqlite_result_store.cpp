@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "joined_list.hpp"
 #include "ldvrig/rig/files/utf8.hpp"
 #include "ldvrig/rig/records/result_store.hpp"
 
@@ -17,7 +18,7 @@ namespace ldvrig::rig {
 
 namespace {
 
-constexpr std::array<const char*, 3> kMigrations{
+constexpr std::array<const char*, 4> kMigrations{
     // 1: runs, phases, measurements.
     "CREATE TABLE runs (id TEXT PRIMARY KEY, kind TEXT NOT NULL, dut_serial TEXT NOT NULL, station_id TEXT NOT NULL,"
     " operator TEXT NOT NULL, started TEXT NOT NULL, ended TEXT, outcome TEXT, software TEXT NOT NULL, record_path TEXT);"
@@ -30,20 +31,11 @@ constexpr std::array<const char*, 3> kMigrations{
     "CREATE INDEX measurements_by_run ON measurements(run_id);",
     // 3: why a run ended as it did (ERROR: the disk filled, the LDV went away, ...).
     "ALTER TABLE runs ADD COLUMN ended_because TEXT;",
+    // 4: the plan and limits a run used (for yield per plan and limits version); where each run was synced to.
+    "ALTER TABLE runs ADD COLUMN plan TEXT; ALTER TABLE runs ADD COLUMN limits TEXT;"
+    "CREATE TABLE sync_log (run_id TEXT NOT NULL REFERENCES runs(id), target TEXT NOT NULL, synced TEXT NOT NULL,"
+    " PRIMARY KEY (run_id, target));",
 };
-
-MeasurementOutcome measurement_outcome_from(const std::string& s) {
-  for (auto o : {MeasurementOutcome::kPass, MeasurementOutcome::kMarginal, MeasurementOutcome::kFail, MeasurementOutcome::kUnset,
-                 MeasurementOutcome::kSkipped})
-    if (s == to_string(o)) return o;
-  return MeasurementOutcome::kUnset;
-}
-
-PhaseOutcome phase_outcome_from(const std::string& s) {
-  for (auto o : {PhaseOutcome::kPass, PhaseOutcome::kFail, PhaseOutcome::kSkip, PhaseOutcome::kError})
-    if (s == to_string(o)) return o;
-  return PhaseOutcome::kError;
-}
 
 class Statement {
  public:
@@ -116,47 +108,42 @@ class SqliteResultStore : public ResultStore {
                                       {"DUT serial", r.dut_serial}, {"station id", r.station_id},
                                       {"operator", r.operator_name}, {"record path", r.record_path}})
       if (!is_valid_utf8(text)) throw std::invalid_argument(where_ + ": the run's " + std::string(field) + " is not valid UTF-8");
-    Statement s(db_,
-                "INSERT INTO runs (id, kind, dut_serial, station_id, operator, started, software, record_path)"
-                " VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                where_);
-    s.bind(1, r.id).bind(2, r.kind).bind(3, r.dut_serial).bind(4, r.station_id).bind(5, r.operator_name).bind(6, r.started);
-    s.bind(7, r.software).bind(8, r.record_path).step();
+    insert_run(r);
   }
 
   void add_phase(const std::string& run_id, const PhaseRecord& p) override {
-    exec("BEGIN IMMEDIATE");
-    try {
-      Statement count(db_, "SELECT COUNT(*) FROM phases WHERE run_id = ?", where_);
-      count.bind(1, run_id).step();
-      const int seq = static_cast<int>(count.real(0).value_or(0.0));
-      Statement s(db_, "INSERT INTO phases (run_id, seq, name, outcome, started, ended, error) VALUES (?, ?, ?, ?, ?, ?, ?)", where_);
-      s.bind(1, run_id).bind(2, seq).bind(3, p.name).bind(4, to_string(p.outcome)).bind(5, p.started).bind(6, p.ended);
-      s.bind(7, p.error).step();
-      for (const Measurement& m : p.measurements) {
-        Statement ms(db_,
-                     "INSERT INTO measurements (run_id, phase, name, value, unit, low, high, outcome) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                     where_);
-        ms.bind(1, run_id).bind(2, p.name).bind(3, m.name).bind(4, m.value).bind(5, m.unit).bind(6, m.low).bind(7, m.high);
-        ms.bind(8, to_string(m.outcome)).step();
-      }
-      exec("COMMIT");
-    } catch (...) {
-      roll_back();
-      throw;
-    }
+    in_transaction([&] { insert_phase(run_id, p); });
   }
 
   void end_run(const std::string& run_id, TestOutcome outcome, const std::string& ended, const std::string& why) override {
-    Statement s(db_, "UPDATE runs SET ended = ?, outcome = ?, ended_because = ? WHERE id = ?", where_);
-    s.bind(1, ended).bind(2, to_string(outcome));
-    if (!why.empty()) s.bind(3, why);
-    s.bind(4, run_id).step();
+    set_end(run_id, to_string(outcome), ended, why);
+  }
+
+  bool add_finished_run(const RunSummary& run, const std::vector<PhaseRecord>& phases) override {
+    bool added = false;
+    in_transaction([&] {
+      Statement have(db_, "SELECT outcome FROM runs WHERE id = ?", where_);
+      if (have.bind(1, run.info.id).step()) {
+        if (have.text(0).empty()) throw std::runtime_error(where_ + ": holds run " + run.info.id + " unfinished: not overwritten");
+        return;
+      }
+      insert_run(run.info);
+      for (const PhaseRecord& p : phases) insert_phase(run.info.id, p);
+      set_end(run.info.id, run.outcome, run.ended, run.ended_because);
+      added = true;
+    });
+    return added;
+  }
+
+  void mark_synced(const std::string& run_id, const std::string& target) override {
+    Statement s(db_, "INSERT OR IGNORE INTO sync_log (run_id, target, synced) VALUES (?, ?, strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))", where_);
+    s.bind(1, run_id).bind(2, target).step();
   }
 
   std::vector<RunSummary> runs(const RunFilter& f) override {
     Statement s(db_,
-                "SELECT id, kind, dut_serial, station_id, operator, started, software, record_path, ended, outcome, ended_because FROM runs"
+                "SELECT id, kind, dut_serial, station_id, operator, started, software, record_path, ended, outcome, ended_because,"
+                " plan, limits, (SELECT group_concat(target, char(31)) FROM sync_log WHERE run_id = id) FROM runs"
                 " WHERE (?1 IS NULL OR dut_serial = ?1) AND (?2 IS NULL OR station_id = ?2) AND (?3 IS NULL OR outcome = ?3)"
                 " AND (?4 IS NULL OR kind = ?4) AND (?5 IS NULL OR started >= ?5) AND (?6 IS NULL OR started <= ?6)"
                 " ORDER BY started",
@@ -171,8 +158,15 @@ class SqliteResultStore : public ResultStore {
     bind(5, f.since);
     bind(6, f.until);
     std::vector<RunSummary> out;
-    while (s.step())
-      out.push_back({{s.text(0), s.text(1), s.text(2), s.text(3), s.text(4), s.text(5), s.text(6), s.text(7)}, s.text(8), s.text(9), s.text(10)});
+    while (s.step()) {
+      RunSummary r;
+      r.info = {s.text(0), s.text(1), s.text(2), s.text(3), s.text(4), s.text(5), s.text(6), s.text(7), s.text(11), s.text(12)};
+      r.ended = s.text(8);
+      r.outcome = s.text(9);
+      r.ended_because = s.text(10);
+      r.synced_to = split_joined(s.text(13));
+      out.push_back(std::move(r));
+    }
     return out;
   }
 
@@ -191,6 +185,51 @@ class SqliteResultStore : public ResultStore {
   }
 
  private:
+  void insert_run(const RunInfo& r) {
+    Statement s(db_,
+                "INSERT INTO runs (id, kind, dut_serial, station_id, operator, started, software, record_path, plan, limits)"
+                " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                where_);
+    s.bind(1, r.id).bind(2, r.kind).bind(3, r.dut_serial).bind(4, r.station_id).bind(5, r.operator_name).bind(6, r.started);
+    s.bind(7, r.software).bind(8, r.record_path).bind(9, r.plan).bind(10, r.limits).step();
+  }
+
+  // The next seq of the run's phases is read inside the caller's transaction.
+  void insert_phase(const std::string& run_id, const PhaseRecord& p) {
+    Statement count(db_, "SELECT COUNT(*) FROM phases WHERE run_id = ?", where_);
+    count.bind(1, run_id).step();
+    const int seq = static_cast<int>(count.real(0).value_or(0.0));
+    Statement s(db_, "INSERT INTO phases (run_id, seq, name, outcome, started, ended, error) VALUES (?, ?, ?, ?, ?, ?, ?)", where_);
+    s.bind(1, run_id).bind(2, seq).bind(3, p.name).bind(4, to_string(p.outcome)).bind(5, p.started).bind(6, p.ended);
+    s.bind(7, p.error).step();
+    for (const Measurement& m : p.measurements) {
+      Statement ms(db_,
+                   "INSERT INTO measurements (run_id, phase, name, value, unit, low, high, outcome) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                   where_);
+      ms.bind(1, run_id).bind(2, p.name).bind(3, m.name).bind(4, m.value).bind(5, m.unit).bind(6, m.low).bind(7, m.high);
+      ms.bind(8, to_string(m.outcome)).step();
+    }
+  }
+
+  void set_end(const std::string& run_id, const std::string& outcome, const std::string& ended, const std::string& why) {
+    Statement s(db_, "UPDATE runs SET ended = ?, outcome = ?, ended_because = ? WHERE id = ?", where_);
+    s.bind(1, ended).bind(2, outcome);
+    if (!why.empty()) s.bind(3, why);
+    s.bind(4, run_id).step();
+  }
+
+  template <class Work>
+  void in_transaction(Work&& work) {
+    exec("BEGIN IMMEDIATE");
+    try {
+      work();
+      exec("COMMIT");
+    } catch (...) {
+      roll_back();
+      throw;
+    }
+  }
+
   // SQLite ends a transaction itself on some errors (a full disk among them): a ROLLBACK then would
   // fail with "no transaction is active" and hide the error that matters.
   void roll_back() noexcept {
@@ -245,17 +284,12 @@ class SqliteResultStore : public ResultStore {
   // database at once migrate it once; a current database is only read.
   void migrate() {
     if (schema_version() == kMigrations.size()) return;
-    exec("BEGIN IMMEDIATE");
-    try {
+    in_transaction([&] {
       for (std::size_t i = schema_version(); i < kMigrations.size(); ++i) {
         exec(kMigrations[i]);
         exec(("PRAGMA user_version = " + std::to_string(i + 1)).c_str());
       }
-      exec("COMMIT");
-    } catch (...) {
-      roll_back();
-      throw;
-    }
+    });
   }
 
   std::string where_;

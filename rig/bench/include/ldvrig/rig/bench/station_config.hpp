@@ -52,6 +52,10 @@ struct StationConfig {
   std::filesystem::path lock_dir;  // [station] lock_dir, for BenchLock; empty: default_lock_dir()
   BenchWaits waits;
   std::vector<Certificate> certificates;
+  // [results] db: the station's own results database (a SQLite file, relative to this file's
+  // folder, or a PostgreSQL name); shared: the factory's, which each run is synced to. As written
+  // (the app resolves a relative file); empty where not given.
+  std::string results_db, results_shared;
 
   bool per_axis() const { return stage.size() == 2; }
   // Every device: the stage's, then the belt.

@@ -20,6 +20,7 @@ namespace ldvrig::rig {
 
 struct Traceability {
   std::string dut_serial, dut_firmware, station_id, operator_name, command_line;
+  std::string plan;  // "NAME VERSION" of the bench plan
   nlohmann::json dut, station;  // identity and configuration as found
 };
 

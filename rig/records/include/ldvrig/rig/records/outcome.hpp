@@ -16,6 +16,10 @@ enum class TestOutcome { kPass, kFail, kError, kTimeout, kAborted };
 const char* to_string(MeasurementOutcome o);
 const char* to_string(PhaseOutcome o);
 const char* to_string(TestOutcome o);
+// The reverse, for what a results database holds: text it does not know reads as UNSET (a
+// measurement) or ERROR (a phase), the outcomes that do not pass.
+MeasurementOutcome measurement_outcome_from(const std::string& s);
+PhaseOutcome phase_outcome_from(const std::string& s);
 
 // Limits of one measurement, from a limits file: either side may be open.
 struct Limit {

@@ -2,7 +2,8 @@
 // Where test results are kept: one interface, so that a factory's database server can be added
 // beside the SQLite file that is the default. A run is begun, each finished phase is added in a
 // transaction of its own (a crash keeps every finished phase), and the run is ended with its
-// outcome; runs are found again by DUT serial, station, date and outcome.
+// outcome; runs are found again by DUT serial, station, date and outcome. A finished run can also be
+// copied whole from one store into another (results sync), and a store remembers where it was copied.
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -16,6 +17,7 @@ namespace ldvrig::rig {
 struct RunInfo {
   std::string id;  // "fat-LDV-SIM-0001-0193c1f2-7b3a-7c41-9d2e-5f6a7b8c9d0e" (new_run_id)
   std::string kind, dut_serial, station_id, operator_name, started, software, record_path;
+  std::string plan, limits;  // "NAME VERSION" of the plan and the limits file the run used
 };
 
 struct PhaseRecord {
@@ -30,6 +32,7 @@ struct RunSummary {
   std::string ended;    // empty while running (or if the program died)
   std::string outcome;  // PASS, FAIL, ERROR, TIMEOUT, ABORTED, or "" while running
   std::string ended_because;  // why it ended as it did, where it did not simply run its course
+  std::vector<std::string> synced_to;  // the databases (without passwords) it was copied to
 };
 
 struct RunFilter {
@@ -45,9 +48,21 @@ class ResultStore {
   virtual void end_run(const std::string& run_id, TestOutcome outcome, const std::string& ended, const std::string& why) = 0;
   virtual std::vector<RunSummary> runs(const RunFilter& filter) = 0;
   virtual std::vector<PhaseRecord> phases(const std::string& run_id) = 0;
+  // A finished run with its phases, in one transaction: whole or not at all. False (and nothing
+  // written) when the store already holds it finished; an error when it holds it unfinished.
+  virtual bool add_finished_run(const RunSummary& run, const std::vector<PhaseRecord>& phases) = 0;
+  // That the run is now in the database named (without its password) target.
+  virtual void mark_synced(const std::string& run_id, const std::string& target) = 0;
 };
 
 // SQLite in WAL mode; the schema is created or migrated to the current version on open.
 std::unique_ptr<ResultStore> open_sqlite_store(const std::filesystem::path& file);
+// PostgreSQL through libpq; conninfo is a URI or keyword=value string (service names, PGPASSFILE
+// and the PG* environment work as in psql). The schema is migrated on connect where the role may
+// (the owner's), refused when the database's is newer. Bounds: connecting 10 s unless conninfo
+// says connect_timeout; a statement 60 s; a dead peer is noticed by TCP keepalives within 25 s.
+std::unique_ptr<ResultStore> open_postgres_store(const std::string& conninfo);
+// Either, by the name's form (database_name.hpp).
+std::unique_ptr<ResultStore> open_result_store(const std::string& db);
 
 }  // namespace ldvrig::rig
