@@ -33,6 +33,29 @@ add_executable(records_tests rig/records_test.cpp)
 target_link_libraries(records_tests PRIVATE ldvrig_records ldvrig_rig_files GTest::gmock GTest::gtest_main)
 gtest_discover_tests(records_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# Synthetic FAT runs of a fleet of stations (tests/support), and the tool that writes them.
+add_library(ldvrig_synthetic_fleet STATIC support/synthetic_fleet.cpp)
+target_include_directories(ldvrig_synthetic_fleet PUBLIC support)
+target_link_libraries(ldvrig_synthetic_fleet PUBLIC ldvrig_records PRIVATE fmt::fmt)
+add_executable(make_fleet support/make_fleet_main.cpp)
+target_link_libraries(make_fleet PRIVATE ldvrig_synthetic_fleet CLI11::CLI11)
+
+# Against a real PostgreSQL: the throw-away cluster of scripts/with-postgres.sh, started and
+# stopped around these tests by CTest's fixture (its socket folder is short: a socket's path has
+# at most 107 bytes).
+string(MD5 LDVRIG_BUILD_HASH "${CMAKE_BINARY_DIR}")
+string(SUBSTRING "${LDVRIG_BUILD_HASH}" 0 10 LDVRIG_BUILD_HASH)
+set(LDVRIG_TEST_PGHOST "/tmp/ldvrig-pg-${LDVRIG_BUILD_HASH}")
+add_test(NAME Postgres.ClusterStart COMMAND ${CMAKE_SOURCE_DIR}/scripts/with-postgres.sh start ${LDVRIG_TEST_PGHOST})
+add_test(NAME Postgres.ClusterDestroy COMMAND ${CMAKE_SOURCE_DIR}/scripts/with-postgres.sh destroy ${LDVRIG_TEST_PGHOST})
+set_tests_properties(Postgres.ClusterStart PROPERTIES FIXTURES_SETUP postgres TIMEOUT 120)
+set_tests_properties(Postgres.ClusterDestroy PROPERTIES FIXTURES_CLEANUP postgres TIMEOUT 120)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
+add_executable(postgres_tests rig/postgres_store_test.cpp)
+target_link_libraries(postgres_tests PRIVATE ldvrig_synthetic_fleet PkgConfig::LIBPQ GTest::gmock GTest::gtest_main)
+gtest_discover_tests(postgres_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED postgres
+  ENVIRONMENT "LDVRIG_TEST_PGHOST=${LDVRIG_TEST_PGHOST}")
+
 add_executable(cli_tests rig/cli_test.cpp rig/procedure_test.cpp rig/bad_inputs_test.cpp
   rig/full_disk_test.cpp)
 target_link_libraries(cli_tests PRIVATE ldvrig_procedures ldvrig_fixtures GTest::gmock GTest::gtest_main)

@@ -8,6 +8,8 @@
 #include "commands.hpp"
 #include "ldvrig/rig/files/whole_file.hpp"
 #include "ldvrig/rig/records/database_name.hpp"
+#include "ldvrig/rig/records/fleet_report.hpp"
+#include "ldvrig/rig/records/fleet_stats.hpp"
 #include "ldvrig/rig/records/record_check.hpp"
 #include "ldvrig/rig/records/result_store.hpp"
 
@@ -88,6 +90,63 @@ std::unique_ptr<rig::ResultStore> open_existing_store(const std::string& name) {
 }
 
 namespace {
+
+std::string filter_text(const rig::RunFilter& f) {
+  std::string out;
+  for (const auto& [name, v] : {std::pair{"serial", f.serial}, {"station", f.station}, {"outcome", f.outcome}, {"kind", f.kind},
+                                {"since", f.since}, {"until", f.until}})
+    if (v) out += fmt::format("{}{} {}", out.empty() ? "" : ", ", name, *v);
+  return out;
+}
+
+nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+nlohmann::json stats_json(const rig::FleetStats& s) {
+  nlohmann::json j{{"runs", s.runs}, {"measurements", nlohmann::json::array()}, {"yields", nlohmann::json::array()},
+                   {"failed_runs", nlohmann::json::array()}};
+  for (const rig::MeasurementStats& m : s.measurements)
+    j["measurements"].push_back({{"name", m.name}, {"unit", m.unit}, {"count", m.count}, {"mean", m.mean}, {"sd", m.sd}, {"min", m.min},
+                                 {"max", m.max}, {"low", optional_json(m.low)}, {"high", optional_json(m.high)},
+                                 {"cpk", optional_json(m.cpk)}, {"limits_versions", m.limits_versions}, {"limits_differ", m.limits_differ}});
+  for (const rig::YieldRow& y : s.yields)
+    j["yields"].push_back({{"by", y.by}, {"key", y.key}, {"kind", y.kind}, {"runs", y.runs}, {"duts", y.duts}, {"first_pass", y.first_pass},
+                           {"final_pass", y.final_pass}, {"first_pass_yield", y.first_pass_yield()}, {"final_yield", y.final_yield()}});
+  for (const rig::FailedRun& f : s.failures) {
+    nlohmann::json failed = nlohmann::json::array();
+    for (const rig::Measurement& m : f.failed)
+      failed.push_back({{"name", m.name}, {"value", optional_json(m.value)}, {"unit", m.unit}, {"low", optional_json(m.low)},
+                        {"high", optional_json(m.high)}, {"outcome", to_string(m.outcome)}});
+    j["failed_runs"].push_back({{"run", f.run.info.id}, {"dut_serial", f.run.info.dut_serial}, {"station_id", f.run.info.station_id},
+                                {"started", f.run.info.started}, {"outcome", f.run.outcome}, {"failed", failed}, {"why", f.why}});
+  }
+  return j;
+}
+
+void print_stats(const rig::FleetStats& s, const std::string& source) {
+  const auto opt = [](const std::optional<double>& v, const char* form = "{:.6g}") { return v ? fmt::format(fmt::runtime(form), *v) : std::string("-"); };
+  fmt::print("{} finished runs in {}\n\n{:<30} {:<6} {:>5} {:>12} {:>11} {:>12} {:>12} {:>10} {:>10} {:>6}  {}\n", s.runs, source,
+             "measurement", "unit", "n", "mean", "sd", "min", "max", "low", "high", "Cpk", "limits versions (runs)");
+  for (const rig::MeasurementStats& m : s.measurements) {
+    std::string versions;
+    for (const auto& [v, n] : m.limits_versions) versions += fmt::format("{}{} ({})", versions.empty() ? "" : ", ", v, n);
+    fmt::print("{:<30} {:<6} {:>5} {:>12.6g} {:>11.4g} {:>12.6g} {:>12.6g} {:>10} {:>10} {:>6}  {}{}\n", m.name, m.unit, m.count, m.mean,
+               m.sd, m.min, m.max, opt(m.low), opt(m.high), opt(m.cpk, "{:.2f}"), versions,
+               m.limits_differ ? " (some runs judged against other limits)" : "");
+  }
+  fmt::print("\n{:<8} {:<28} {:<9} {:>5} {:>5} {:>17} {:>12}\n", "yield by", "", "procedure", "runs", "DUTs", "first-pass yield",
+             "final yield");
+  for (const rig::YieldRow& y : s.yields)
+    fmt::print("{:<8} {:<28} {:<9} {:>5} {:>5} {:>15.1f} % {:>10.1f} %\n", y.by, y.key, y.kind, y.runs, y.duts, 100 * y.first_pass_yield(),
+               100 * y.final_yield());
+  fmt::print("\n{} run{} did not pass\n", s.failures.size(), s.failures.size() == 1 ? "" : "s");
+  for (const rig::FailedRun& f : s.failures) {
+    std::string what;
+    for (const rig::Measurement& m : f.failed)
+      what += fmt::format("{}{} = {} {} (limits {} .. {})", what.empty() ? "" : "; ", m.name, opt(m.value), m.unit, opt(m.low), opt(m.high));
+    fmt::print("  {} {:<12} {:<14} {:<8} {}\n", f.run.info.started, f.run.info.station_id, f.run.info.dut_serial, f.run.outcome,
+               what.empty() ? f.why : what);
+  }
+}
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;  // RFC 4180: these need quotes
@@ -224,6 +283,41 @@ void add_results_command(CLI::App& app, const GlobalOptions& global) {
     fmt::print("{} -> {}: {} uploaded, {} already there, {} synced before{}\n", shown_database(ya->db), shown_database(*to), r.uploaded,
                r.already_there, r.before,
                r.unfinished ? fmt::format("; {} unfinished (running, or ended by a crash) not uploaded", r.unfinished) : "");
+  });
+
+  auto ta = std::make_shared<ResultsArgs>();
+  CLI::App* stats = results->add_subcommand(
+      "stats", "Statistics of the finished runs that pass the filters: per measurement count, mean, standard deviation,\n"
+               "min, max and Cpk against the limits in force (the latest run's), and the limits versions the runs used;\n"
+               "first-pass and final yield per station, plan and limits version; the runs that did not pass and why");
+  add_filter_options(stats, *ta);
+  stats->add_flag("--json", ta->json, "Print JSON");
+  stats->callback([ta] {
+    const auto store = open_existing_store(ta->db);
+    const std::vector<rig::FleetRun> runs = rig::load_fleet(*store, ta->filter);
+    const rig::FleetStats s = rig::fleet_stats(runs);
+    if (ta->json) {
+      fmt::print("{}\n", as_text(stats_json(s)));
+      return;
+    }
+    print_stats(s, shown_database(ta->db));
+  });
+
+  auto ra = std::make_shared<ResultsArgs>();
+  CLI::App* report = results->add_subcommand(
+      "report", "The fleet report: one self-contained HTML page over the finished runs that pass the filters: yield over\n"
+                "time and per station, plan and limits version; for dtheta1, dtheta2, scale, latency and the fit's sigmas an\n"
+                "individuals control chart, a histogram against the limits and the stations compared (one that stands\n"
+                "apart is named); the runs that did not pass");
+  add_filter_options(report, *ra);
+  report->add_option("--out", ra->out, "The page to write (fleet.html)")->required();
+  report->callback([ra] {
+    const auto store = open_existing_store(ra->db);
+    const std::vector<rig::FleetRun> runs = rig::load_fleet(*store, ra->filter);
+    if (runs.empty()) throw std::runtime_error(shown_database(ra->db) + ": no finished run passes the filters: no report to make");
+    const rig::FleetStats s = rig::fleet_stats(runs);
+    rig::write_fleet_report(runs, s, shown_database(ra->db), filter_text(ra->filter), *ra->out);
+    fmt::print("wrote {} ({} runs, {} stations)\n", ra->out->string(), s.runs, rig::compare_stations(runs, "").size());
   });
 
   auto ea = std::make_shared<ResultsArgs>();

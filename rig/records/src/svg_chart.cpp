@@ -80,6 +80,7 @@ std::string svg_chart(const std::string& title, const std::string& x_label, cons
     } else {
       for (const auto& [x, y] : s.points) svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"/>", px(x), py(y), s.color);
     }
+    if (s.name.empty()) continue;  // a second line of a pair (a lower limit): one legend entry is enough
     svg += fmt::format("<rect x=\"{:.0f}\" y=\"{}\" width=\"10\" height=\"10\" fill=\"{}\"/><text x=\"{:.0f}\" y=\"{}\" class=\"tick\">{}</text>",
                        legend_x, kTop + 2, s.color, legend_x + 14, kTop + 11, markup_escape(s.name));
     legend_x += 24 + 7.0 * static_cast<double>(s.name.size());

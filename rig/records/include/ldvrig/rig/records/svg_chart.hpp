@@ -10,7 +10,7 @@ struct ChartSeries {
   std::string name, color;
   std::vector<std::pair<double, double>> points;
   bool line = true;  // else markers
-};
+};  // a series without a name has no legend entry
 
 // Text for HTML or SVG: <, >, & and " as entities.
 std::string markup_escape(const std::string& s);

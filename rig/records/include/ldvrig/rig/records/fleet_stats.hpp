@@ -1,0 +1,63 @@
+#pragma once
+// What a factory's quality engineer reads from the results of many stations: per measurement its
+// spread and process capability against the limits in force, the yield per station, plan and
+// limits version, and the runs that failed with what failed them.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ldvrig/rig/records/result_store.hpp"
+
+namespace ldvrig::rig {
+
+// A finished run with its measurements, in the order they were taken.
+struct FleetRun {
+  RunSummary run;
+  std::vector<Measurement> measurements;
+  std::string first_error;  // "PHASE: what went wrong" of its first phase that ended in ERROR
+};
+
+// The finished runs that pass the filter (unfinished ones have no verdict to count), oldest first.
+std::vector<FleetRun> load_fleet(ResultStore& store, const RunFilter& filter);
+
+struct MeasurementStats {
+  std::string name, unit;
+  std::size_t count = 0;  // runs with a value
+  double mean = 0, sd = 0, min = 0, max = 0;  // sd: the sample's (n - 1)
+  // The limits in force: those of the latest run that took the measurement.
+  std::optional<double> low, high;
+  // min(high - mean, mean - low) / (3 sd), over the sides that have a limit; none without a limit
+  // or with fewer than two values or no spread.
+  std::optional<double> cpk;
+  std::map<std::string, std::size_t> limits_versions;  // "NAME VERSION" of the limits files: runs
+  bool limits_differ = false;  // some runs were judged against other limits than those in force
+};
+
+// First-pass yield: of the DUTs tested in the group, those whose first run in it passed; final
+// yield: those whose last run in it passed. Any outcome but PASS is not a pass.
+struct YieldRow {
+  std::string by;    // "station", "plan", "limits" or "all"
+  std::string key;   // the station id, the plan's or the limits' "NAME VERSION", or "all"
+  std::string kind;  // fat or checkout
+  std::size_t runs = 0, duts = 0, first_pass = 0, final_pass = 0;
+  double first_pass_yield() const { return duts ? static_cast<double>(first_pass) / static_cast<double>(duts) : 0.0; }
+  double final_yield() const { return duts ? static_cast<double>(final_pass) / static_cast<double>(duts) : 0.0; }
+};
+
+struct FailedRun {
+  RunSummary run;
+  std::vector<Measurement> failed;  // FAIL or UNSET: what failed it (empty for an ERROR with no verdict)
+  std::string why;                  // ended_because, or the first phase error
+};
+
+struct FleetStats {
+  std::size_t runs = 0;
+  std::vector<MeasurementStats> measurements;  // by name
+  std::vector<YieldRow> yields;
+  std::vector<FailedRun> failures;  // oldest first
+};
+
+FleetStats fleet_stats(const std::vector<FleetRun>& runs);
+
+}  // namespace ldvrig::rig

@@ -1,0 +1,107 @@
+#include "ldvrig/rig/records/fleet_stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ldvrig::rig {
+
+namespace {
+
+MeasurementStats stats_of(const std::string& name, const std::vector<std::pair<const FleetRun*, const Measurement*>>& taken) {
+  MeasurementStats s;
+  s.name = name;
+  double sum = 0;
+  std::vector<double> values;
+  for (const auto& [run, m] : taken) {
+    ++s.limits_versions[run->run.info.limits];
+    if (!m->value) continue;
+    values.push_back(*m->value);
+    sum += *m->value;
+  }
+  const Measurement& latest = *taken.back().second;
+  s.unit = latest.unit;
+  s.low = latest.low;
+  s.high = latest.high;
+  for (const auto& [run, m] : taken) s.limits_differ = s.limits_differ || m->low != s.low || m->high != s.high;
+  s.count = values.size();
+  if (values.empty()) return s;
+  s.mean = sum / static_cast<double>(values.size());
+  s.min = *std::min_element(values.begin(), values.end());
+  s.max = *std::max_element(values.begin(), values.end());
+  double ss = 0;
+  for (double v : values) ss += (v - s.mean) * (v - s.mean);
+  s.sd = values.size() > 1 ? std::sqrt(ss / static_cast<double>(values.size() - 1)) : 0.0;
+  if (values.size() > 1 && s.sd > 0 && (s.low || s.high)) {
+    double margin = std::numeric_limits<double>::infinity();
+    if (s.high) margin = std::min(margin, *s.high - s.mean);
+    if (s.low) margin = std::min(margin, s.mean - *s.low);
+    s.cpk = margin / (3.0 * s.sd);
+  }
+  return s;
+}
+
+// The yield rows of one grouping: key_of gives a run's group.
+template <class KeyOf>
+void add_yields(const std::string& by, const std::vector<FleetRun>& runs, KeyOf key_of, std::vector<YieldRow>& out) {
+  std::map<std::pair<std::string, std::string>, std::vector<const FleetRun*>> groups;  // (key, kind): runs, oldest first
+  for (const FleetRun& r : runs) groups[{key_of(r), r.run.info.kind}].push_back(&r);
+  for (const auto& [key, members] : groups) {
+    YieldRow row{by, key.first, key.second};
+    row.runs = members.size();
+    std::map<std::string, std::pair<bool, bool>> by_dut;  // serial: (first passed, last passed)
+    for (const FleetRun* r : members) {
+      const bool pass = r->run.outcome == "PASS";
+      const auto [it, first] = by_dut.try_emplace(r->run.info.dut_serial, pass, pass);
+      if (!first) it->second.second = pass;
+    }
+    row.duts = by_dut.size();
+    for (const auto& [serial, passes] : by_dut) {
+      row.first_pass += passes.first ? 1 : 0;
+      row.final_pass += passes.second ? 1 : 0;
+    }
+    out.push_back(row);
+  }
+}
+
+}  // namespace
+
+std::vector<FleetRun> load_fleet(ResultStore& store, const RunFilter& filter) {
+  std::vector<FleetRun> out;
+  for (RunSummary& r : store.runs(filter)) {
+    if (r.outcome.empty()) continue;
+    FleetRun f{std::move(r), {}, {}};
+    for (const PhaseRecord& p : store.phases(f.run.info.id)) {
+      f.measurements.insert(f.measurements.end(), p.measurements.begin(), p.measurements.end());
+      if (p.outcome == PhaseOutcome::kError && f.first_error.empty()) f.first_error = p.name + ": " + p.error;
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+FleetStats fleet_stats(const std::vector<FleetRun>& runs) {
+  FleetStats s;
+  s.runs = runs.size();
+  std::map<std::string, std::vector<std::pair<const FleetRun*, const Measurement*>>> by_name;
+  for (const FleetRun& r : runs)
+    for (const Measurement& m : r.measurements)
+      if (m.outcome != MeasurementOutcome::kSkipped) by_name[m.name].emplace_back(&r, &m);
+  for (const auto& [name, taken] : by_name) s.measurements.push_back(stats_of(name, taken));
+
+  add_yields("all", runs, [](const FleetRun&) { return std::string("all"); }, s.yields);
+  add_yields("station", runs, [](const FleetRun& r) { return r.run.info.station_id; }, s.yields);
+  add_yields("plan", runs, [](const FleetRun& r) { return r.run.info.plan; }, s.yields);
+  add_yields("limits", runs, [](const FleetRun& r) { return r.run.info.limits; }, s.yields);
+
+  for (const FleetRun& r : runs) {
+    if (r.run.outcome == "PASS") continue;
+    FailedRun f{r.run, {}, r.run.ended_because.empty() ? r.first_error : r.run.ended_because};
+    for (const Measurement& m : r.measurements)
+      if (m.outcome == MeasurementOutcome::kFail || m.outcome == MeasurementOutcome::kUnset) f.failed.push_back(m);
+    s.failures.push_back(std::move(f));
+  }
+  return s;
+}
+
+}  // namespace ldvrig::rig

@@ -1,0 +1,235 @@
+// The PostgreSQL result store against a real server (the throw-away cluster of
+// scripts/with-postgres.sh): the same results as the SQLite store, migrations, the append-only
+// roles, and sync from a station's SQLite.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "ldvrig/rig/records/result_store.hpp"
+#include "ldvrig/rig/records/result_sync.hpp"
+#include "postgres_cluster.hpp"
+#include "synthetic_fleet.hpp"
+
+namespace ldvrig::rig {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+using test::Sql;
+using test::TestDatabase;
+
+std::filesystem::path scratch() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto dir = std::filesystem::temp_directory_path() / ("ldvrig-pg-" + std::to_string(getpid()) + "-" + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// Everything a run's summary holds but where it was synced to, which differs between a station's store and the shared one.
+std::string summary_text(const RunSummary& r) {
+  const RunInfo& i = r.info;
+  return i.id + "|" + i.kind + "|" + i.dut_serial + "|" + i.station_id + "|" + i.operator_name + "|" + i.started + "|" + i.software +
+         "|" + i.record_path + "|" + i.plan + "|" + i.limits + "|" + r.ended + "|" + r.outcome + "|" + r.ended_because;
+}
+
+std::string phases_text(ResultStore& store, const std::string& id) {
+  std::string out;
+  for (const PhaseRecord& p : store.phases(id)) {
+    out += p.name + " " + to_string(p.outcome) + " " + p.started + " " + p.ended + " " + p.error + "\n";
+    for (const Measurement& m : p.measurements)
+      out += "  " + m.name + " " + m.unit + " " + m.phase + " " + (m.value ? std::to_string(*m.value) : "null") + " " +
+             (m.low ? std::to_string(*m.low) : "-") + " " + (m.high ? std::to_string(*m.high) : "-") + " " + to_string(m.outcome) + "\n";
+  }
+  return out;
+}
+
+std::vector<std::string> ids(const std::vector<RunSummary>& runs) {
+  std::vector<std::string> out;
+  for (const RunSummary& r : runs) out.push_back(r.info.id);
+  return out;
+}
+
+TEST(PostgresStore, KeepsWhatTheSqliteStoreKeeps) {
+  TestDatabase db;
+  const auto dir = scratch();
+  const auto pg = open_postgres_store(db.uri());
+  const auto lite = open_sqlite_store(dir / "station.db");
+  testing::FleetOptions o;
+  o.stations = 2;
+  o.runs_per_station = 6;
+  o.first_failure_share = 0.3;
+  testing::write_fleet(*pg, o);
+  testing::write_fleet(*lite, o);
+  // One run left unfinished, one ended with a reason and a phase error, one with a NULL value.
+  for (ResultStore* store : {static_cast<ResultStore*>(pg.get()), static_cast<ResultStore*>(lite.get())}) {
+    store->begin_run({"fat-OPEN", "fat", "LDV-OPEN", "ST-09", "op", "2026-11-05T10:00:00Z", "{}", "/r/open.json", "fat 1.2", "l 1"});
+    store->begin_run({"fat-ERR", "fat", "LDV-ERR", "ST-09", "op \"quoted\"", "2026-11-05T11:00:00Z", "{}", "", "fat 1.2", "l 1"});
+    store->add_phase("fat-ERR", {"bench_fit", PhaseOutcome::kError, "a", "b", "the LDV went away, \\ and \"so\"",
+                                 {{"dtheta1_deg", "deg", "bench_fit", std::nullopt, -1.0, std::nullopt, MeasurementOutcome::kUnset}}});
+    store->end_run("fat-ERR", TestOutcome::kError, "2026-11-05T11:01:00Z", "the disk filled");
+  }
+  const auto pg_runs = pg->runs({}), lite_runs = lite->runs({});
+  ASSERT_EQ(pg_runs.size(), lite_runs.size());
+  ASSERT_EQ(pg_runs.size(), 2 * 6 + 2u);
+  for (std::size_t i = 0; i < pg_runs.size(); ++i) {
+    EXPECT_EQ(summary_text(pg_runs[i]), summary_text(lite_runs[i]));
+    EXPECT_EQ(phases_text(*pg, pg_runs[i].info.id), phases_text(*lite, lite_runs[i].info.id));
+  }
+  EXPECT_EQ(phases_text(*pg, "fat-ERR"), phases_text(*lite, "fat-ERR"));
+  EXPECT_THAT(phases_text(*pg, "fat-ERR"), HasSubstr("the LDV went away, \\ and \"so\""));
+  for (const RunFilter& f : {RunFilter{pg_runs[3].info.dut_serial, {}, {}, {}, {}, {}}, RunFilter{{}, "ST-02", {}, {}, {}, {}},
+                             RunFilter{{}, {}, "FAIL", {}, {}, {}}, RunFilter{{}, {}, {}, "fat", "2026-11-02T01:00", "2026-11-02T03:00:00Z"}}) {
+    EXPECT_EQ(ids(pg->runs(f)), ids(lite->runs(f)));
+    EXPECT_FALSE(pg->runs(f).empty());
+  }
+}
+
+TEST(PostgresStore, StationsConnectingAtOnceMigrateTheDatabaseOnce) {
+  TestDatabase db;
+  std::vector<std::thread> stations;
+  std::atomic<int> failed{0};
+  for (int i = 0; i < 6; ++i)
+    stations.emplace_back([&] {
+      try {
+        open_postgres_store(db.uri());
+      } catch (...) {
+        ++failed;
+      }
+    });
+  for (auto& t : stations) t.join();
+  EXPECT_EQ(failed, 0);
+  Sql sql(db.uri());
+  EXPECT_EQ(sql.value("SELECT COUNT(*) FROM ldvrig_schema"), "1");
+  EXPECT_EQ(sql.value("SELECT COUNT(*) FROM pg_roles WHERE rolname IN ('ldvrig_station', 'ldvrig_reader')"), "2");
+}
+
+TEST(PostgresStore, ADatabaseOfANewerLdvrigIsRefusedNamingBothVersions) {
+  TestDatabase db;
+  open_postgres_store(db.uri());
+  Sql(db.uri()).rows("INSERT INTO ldvrig_schema (version) VALUES (7)");
+  try {
+    open_postgres_store(db.uri());
+    FAIL() << "opened a database of schema version 7";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("schema version 7, newer than this ldvrig's 1: update ldvrig"));
+  }
+}
+
+TEST(PostgresStore, AStationRoleAddsRunsButCannotAlterAFinishedOne) {
+  TestDatabase db;
+  open_postgres_store(db.uri());  // the owner migrates it
+  Sql admin(db.uri());
+  const std::string role = test::make_station_role(admin, "st_" + db.name().substr(2, 20), "s3cret-station");
+  const auto station = open_postgres_store(db.uri(role, "s3cret-station"));
+  testing::FleetOptions o;
+  o.stations = 1;
+  const std::vector<std::string> written = testing::write_station_runs(*station, o, 0, 2);
+  ASSERT_EQ(station->runs({}).size(), 2u);
+  const std::string id = written.front();
+
+  Sql as_station(db.uri(role, "s3cret-station"));
+  for (const std::string& attempt :
+       {"UPDATE run_ends SET outcome = 'PASS' WHERE run_id = '" + id + "'", "DELETE FROM run_ends WHERE run_id = '" + id + "'",
+        "UPDATE measurements SET value = 0 WHERE run_id = '" + id + "'", "DELETE FROM measurements WHERE run_id = '" + id + "'",
+        "UPDATE runs SET dut_serial = 'X' WHERE id = '" + id + "'", "DELETE FROM runs WHERE id = '" + id + "'",
+        std::string("TRUNCATE runs CASCADE"), std::string("DROP TABLE run_ends CASCADE"), std::string("ALTER TABLE runs DISABLE TRIGGER ALL")})
+    EXPECT_THAT(as_station.error_of(attempt), ::testing::AnyOf(HasSubstr("permission denied"), HasSubstr("must be owner"))) << attempt;
+  // Inserting more into a finished run: refused by the schema, for the station and the owner alike.
+  for (Sql* who : {&as_station, &admin}) {
+    EXPECT_THAT(who->error_of("INSERT INTO phases (run_id, seq, name, outcome, started, ended) VALUES ('" + id + "', 99, 'late', 'PASS', 'a', 'b')"),
+                HasSubstr("is finished"));
+    EXPECT_THAT(who->error_of("INSERT INTO run_ends (run_id, ended, outcome) VALUES ('" + id + "', 'x', 'PASS')"), HasSubstr("duplicate key"));
+  }
+  // The owner's own updates are refused too: the triggers make the tables append-only.
+  EXPECT_THAT(admin.error_of("UPDATE run_ends SET outcome = 'PASS' WHERE run_id = '" + id + "'"), HasSubstr("append-only"));
+  EXPECT_THAT(admin.error_of("DELETE FROM measurements WHERE run_id = '" + id + "'"), HasSubstr("append-only"));
+  EXPECT_EQ(phases_text(*station, id), phases_text(*open_postgres_store(db.uri()), id));
+}
+
+TEST(PostgresStore, AStationCannotMigrateAndIsToldWhoCan) {
+  TestDatabase db;
+  TestDatabase other("_2");  // the group roles exist once any database is migrated
+  open_postgres_store(other.uri());
+  Sql admin(db.uri());
+  const std::string role = test::make_station_role(admin, "sm_" + db.name().substr(2, 20), "pw-m");
+  try {
+    open_postgres_store(db.uri(role, "pw-m"));
+    FAIL() << "a station's role migrated a database";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("schema version 0 and this ldvrig needs 1: connect once as the database's owner"));
+    EXPECT_THAT(e.what(), Not(HasSubstr("pw-m")));
+  }
+}
+
+TEST(ResultSync, IsIdempotentAndNeverSendsAnUnfinishedRun) {
+  TestDatabase db;
+  const auto dir = scratch();
+  const auto local = open_sqlite_store(dir / "station.db");
+  const auto shared = open_postgres_store(db.uri());
+  testing::FleetOptions o;
+  o.stations = 1;
+  testing::write_station_runs(*local, o, 0, 5);
+  local->begin_run({"fat-RUNNING", "fat", "LDV-R", "ST-01", "op", "2026-11-09T00:00:00Z", "{}", "", "fat 1.2", "l 1"});
+  local->add_phase("fat-RUNNING", {"identify", PhaseOutcome::kPass, "a", "b", "", {}});
+  const std::string target = "postgresql://shared";
+  SyncReport first;
+  sync_results(*local, *shared, target, first);
+  EXPECT_EQ(first.uploaded, 5u);
+  EXPECT_EQ(first.unfinished, 1u);
+  EXPECT_EQ(shared->runs({}).size(), 5u);
+  for (const RunSummary& r : local->runs({})) EXPECT_EQ(r.synced_to, r.outcome.empty() ? std::vector<std::string>{} : std::vector<std::string>{target});
+  SyncReport second;
+  sync_results(*local, *shared, target, second);
+  EXPECT_EQ(second.uploaded, 0u);
+  EXPECT_EQ(second.before, 5u);
+  // The running run ends: the next sync takes it, with every phase.
+  local->add_phase("fat-RUNNING", {"bench_fit", PhaseOutcome::kFail, "c", "d", "", {}});
+  local->end_run("fat-RUNNING", TestOutcome::kFail, "2026-11-09T00:10:00Z", "");
+  SyncReport third;
+  sync_results(*local, *shared, target, third);
+  EXPECT_EQ(third.uploaded, 1u);
+  EXPECT_EQ(phases_text(*shared, "fat-RUNNING"), phases_text(*local, "fat-RUNNING"));
+  // A sync cut short after the server's commit but before the station's mark: the run is only marked.
+  const auto other_station = open_sqlite_store(dir / "other.db");
+  const std::vector<std::string> more = testing::write_station_runs(*other_station, o, 1, 2);
+  const auto all = other_station->runs({});
+  shared->add_finished_run(all.front(), other_station->phases(all.front().info.id));
+  SyncReport resumed;
+  sync_results(*other_station, *shared, target, resumed);
+  EXPECT_EQ(resumed.already_there, 1u);
+  EXPECT_EQ(resumed.uploaded, 1u);
+  EXPECT_EQ(shared->runs({}).size(), 8u);
+}
+
+TEST(ResultSync, ARunReachesTheServerWholeOrNotAtAll) {
+  TestDatabase db;
+  const auto dir = scratch();
+  const auto local = open_sqlite_store(dir / "station.db");
+  testing::FleetOptions o;
+  o.stations = 1;
+  const std::vector<std::string> written = testing::write_station_runs(*local, o, 0, 4);
+  const auto shared = open_postgres_store(db.uri());
+  // The server fails in the middle of the third run's upload (its bench_fit's measurements).
+  Sql admin(db.uri());
+  admin.rows("CREATE FUNCTION fail_third() RETURNS trigger LANGUAGE plpgsql AS $$ BEGIN IF NEW.run_id = '" + written[2] +
+             "' THEN RAISE EXCEPTION 'the server went away'; END IF; RETURN NEW; END $$");
+  admin.rows("CREATE TRIGGER fail_third BEFORE INSERT ON measurements FOR EACH ROW WHEN (NEW.name = 'scale') EXECUTE FUNCTION fail_third()");
+  SyncReport report;
+  EXPECT_THROW(sync_results(*local, *shared, "pg", report), std::runtime_error);
+  EXPECT_EQ(report.uploaded, 2u);
+  EXPECT_EQ(admin.value("SELECT COUNT(*) FROM runs WHERE id = '" + written[2] + "'"), "0");
+  EXPECT_EQ(admin.value("SELECT COUNT(*) FROM phases WHERE run_id = '" + written[2] + "'"), "0");
+  EXPECT_EQ(admin.value("SELECT COUNT(*) FROM runs"), "2");
+  admin.rows("DROP TRIGGER fail_third ON measurements");
+  SyncReport again;
+  sync_results(*local, *shared, "pg", again);
+  EXPECT_EQ(again.before, 2u);
+  EXPECT_EQ(again.uploaded, 2u);
+  for (const std::string& id : written) EXPECT_EQ(phases_text(*shared, id), phases_text(*local, id));
+}
+
+}  // namespace
+}  // namespace ldvrig::rig
