@@ -29,16 +29,16 @@ target_link_libraries(rig_tests PRIVATE ldvrig_bench ldvrig_fixtures GTest::gmoc
 target_compile_definitions(rig_tests PRIVATE LDVRIG_MAPS_DIR="${CMAKE_SOURCE_DIR}/fixtures/maps" LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
 gtest_discover_tests(rig_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-add_executable(records_tests rig/records_test.cpp)
-target_link_libraries(records_tests PRIVATE ldvrig_records ldvrig_rig_files GTest::gmock GTest::gtest_main)
-gtest_discover_tests(records_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
-
 # Synthetic FAT runs of a fleet of stations (tests/support), and the tool that writes them.
 add_library(ldvrig_synthetic_fleet STATIC support/synthetic_fleet.cpp)
 target_include_directories(ldvrig_synthetic_fleet PUBLIC support)
 target_link_libraries(ldvrig_synthetic_fleet PUBLIC ldvrig_records PRIVATE fmt::fmt)
 add_executable(make_fleet support/make_fleet_main.cpp)
 target_link_libraries(make_fleet PRIVATE ldvrig_synthetic_fleet CLI11::CLI11)
+
+add_executable(records_tests rig/records_test.cpp rig/fleet_stats_test.cpp)
+target_link_libraries(records_tests PRIVATE ldvrig_records ldvrig_rig_files ldvrig_synthetic_fleet GTest::gmock GTest::gtest_main)
+gtest_discover_tests(records_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Against a real PostgreSQL: the throw-away cluster of scripts/with-postgres.sh, started and
 # stopped around these tests by CTest's fixture (its socket folder is short: a socket's path has
@@ -57,11 +57,12 @@ gtest_discover_tests(postgres_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 
   ENVIRONMENT "LDVRIG_TEST_PGHOST=${LDVRIG_TEST_PGHOST}")
 
 add_executable(cli_tests rig/cli_test.cpp rig/procedure_test.cpp rig/bad_inputs_test.cpp
-  rig/full_disk_test.cpp)
+  rig/full_disk_test.cpp rig/fleet_report_page_test.cpp)
 target_link_libraries(cli_tests PRIVATE ldvrig_procedures ldvrig_fixtures GTest::gmock GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans"
-  LDVRIG_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-add_dependencies(cli_tests ldvrig)
+  LDVRIG_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" LDVRIG_MAKE_FLEET="$<TARGET_FILE:make_fleet>"
+  LDVRIG_PAGE_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/browser/page_check.py")
+add_dependencies(cli_tests ldvrig make_fleet)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The installed program and its data, from a fresh prefix (tests/install/install_test.sh).

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstring>
 #include <fstream>
+#include <set>
 
 #include "commands.hpp"
 #include "ldvrig/rig/files/whole_file.hpp"
@@ -317,7 +318,9 @@ void add_results_command(CLI::App& app, const GlobalOptions& global) {
     if (runs.empty()) throw std::runtime_error(shown_database(ra->db) + ": no finished run passes the filters: no report to make");
     const rig::FleetStats s = rig::fleet_stats(runs);
     rig::write_fleet_report(runs, s, shown_database(ra->db), filter_text(ra->filter), *ra->out);
-    fmt::print("wrote {} ({} runs, {} stations)\n", ra->out->string(), s.runs, rig::compare_stations(runs, "").size());
+    std::set<std::string> stations;
+    for (const rig::FleetRun& r : runs) stations.insert(r.run.info.station_id);
+    fmt::print("wrote {} ({} runs, {} station{})\n", ra->out->string(), s.runs, stations.size(), stations.size() == 1 ? "" : "s");
   });
 
   auto ea = std::make_shared<ResultsArgs>();

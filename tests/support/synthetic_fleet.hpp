@@ -16,7 +16,7 @@ struct FleetOptions {
   std::size_t stations = 4;
   std::size_t runs_per_station = 60;
   int drifting_station = -1;         // index of the station whose dtheta1 creeps, or -1
-  double drift_deg_per_run = 2e-4;   // how fast it creeps
+  double drift_deg_per_run = 0.01;  // how fast it creeps: 0.6 deg over 60 runs, against a fleet spread of 0.25
   double first_failure_share = 0.05; // of the DUTs, those that fail their first run (and pass the retest)
   unsigned seed = 1;
   std::string first_day = "2026-11-02";

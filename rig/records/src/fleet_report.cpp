@@ -134,18 +134,23 @@ std::string yield_table(const FleetStats& stats) {
          "<th>final yield</th></tr>" + rows + "</table>";
 }
 
-std::string comparison_table(const std::vector<StationComparison>& stations, const std::string& unit, std::string& apart) {
+std::string comparison_table(const std::vector<StationComparison>& stations, const std::string& measurement, const std::string& unit,
+                             std::string& apart) {
   std::string rows;
   for (const StationComparison& c : stations) {
     rows += fmt::format("<tr class=\"{}\"><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>"
-                        "<td class=\"n\">{:+.1f}</td></tr>",
-                        c.stands_apart() ? "apart" : "", markup_escape(c.station), c.count, num(c.mean), num(c.sd), c.z);
-    if (c.stands_apart())
-      apart += fmt::format("<li class=\"apart\">Station <b>{}</b> stands apart: its mean {} {} is {:.1f} standard errors from the other "
-                           "stations'.</li>", markup_escape(c.station), num(c.mean), markup_escape(unit), c.z);
+                        "<td class=\"n\">{:+.1f}</td><td class=\"n\">{}</td><td class=\"n\">{:+.1f}</td></tr>",
+                        c.stands_apart() ? "apart" : "", markup_escape(c.station), c.count, num(c.mean), num(c.sd), c.offset_z,
+                        num(c.trend_per_run), c.trend_z);
+    if (c.drifts())
+      apart += fmt::format("<li class=\"apart\">Station <b>{}</b> drifts in {}: {} {} per run over its {} runs ({:.1f} standard errors).</li>",
+                           markup_escape(c.station), markup_escape(measurement), num(c.trend_per_run), markup_escape(unit), c.count, c.trend_z);
+    if (c.offset())
+      apart += fmt::format("<li class=\"apart\">Station <b>{}</b> is offset in {}: its mean {} {} is {:.1f} standard errors from the other "
+                           "stations'.</li>", markup_escape(c.station), markup_escape(measurement), num(c.mean), markup_escape(unit), c.offset_z);
   }
-  return "<table class=\"stations\"><tr><th>station</th><th>n</th><th>mean</th><th>sd</th><th>z against the others</th></tr>" + rows +
-         "</table>";
+  return "<table class=\"stations\"><tr><th>station</th><th>n</th><th>mean</th><th>sd</th><th>offset (z)</th><th>trend per run</th>"
+         "<th>trend (z)</th></tr>" + rows + "</table>";
 }
 
 std::string failures_table(const FleetStats& stats) {
@@ -163,6 +168,40 @@ std::string failures_table(const FleetStats& stats) {
   }
   return "<table id=\"failures\"><tr><th>started</th><th>station</th><th>DUT</th><th>outcome</th><th>what failed</th><th>run</th></tr>" +
          rows + "</table>";
+}
+
+// A trend over values in time order that outliers (a failed DUT's value) cannot make: the slope is
+// Theil and Sen's (the median of the slopes between every two values), its z Spearman's rank
+// correlation with the order times sqrt(n - 1) (about standard normal without a trend).
+std::pair<double, double> trend(const std::vector<double>& values) {
+  const std::size_t n = values.size();
+  if (n < 3) return {0.0, 0.0};
+  std::vector<double> slopes;
+  slopes.reserve(n * (n - 1) / 2);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) slopes.push_back((values[j] - values[i]) / static_cast<double>(j - i));
+  std::nth_element(slopes.begin(), slopes.begin() + static_cast<std::ptrdiff_t>(slopes.size() / 2), slopes.end());
+  const double slope = slopes[slopes.size() / 2];
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  std::vector<double> rank(n);
+  for (std::size_t r = 0; r < n;) {  // ties share their mean rank
+    std::size_t end = r;
+    while (end + 1 < n && values[order[end + 1]] == values[order[r]]) ++end;
+    for (std::size_t k = r; k <= end; ++k) rank[order[k]] = 0.5 * static_cast<double>(r + end);
+    r = end + 1;
+  }
+  const double mean = 0.5 * static_cast<double>(n - 1);
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = static_cast<double>(i) - mean, dy = rank[i] - mean;
+    sxy += dx * dy;
+    sxx += dx * dx;
+    syy += dy * dy;
+  }
+  const double rho = syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
+  return {slope, rho * std::sqrt(static_cast<double>(n - 1))};
 }
 
 }  // namespace
@@ -187,14 +226,26 @@ std::vector<StationComparison> compare_stations(const std::vector<FleetRun>& run
   for (const auto& [station, values] : by_station) {
     StationComparison c{station, values.size()};
     std::tie(c.mean, c.sd) = mean_sd(values);
-    std::vector<double> others;
+    // Against the median of the other stations' means, so that one drifting station does not make
+    // the others look apart. The median of k means of variance s2 has a variance of about
+    // (pi / 2) s2 / k (a normal sample's median).
+    std::vector<double> other_means;
+    double other_variance = 0;  // the mean of the other stations' squared standard errors
     for (const auto& [other, v] : by_station)
-      if (other != station) others.insert(others.end(), v.begin(), v.end());
-    if (others.size() > 1 && values.size() > 1) {
-      const auto [mo, so] = mean_sd(others);
-      const double se = std::sqrt(c.sd * c.sd / static_cast<double>(values.size()) + so * so / static_cast<double>(others.size()));
-      c.z = se > 0 ? (c.mean - mo) / se : 0.0;
+      if (other != station && v.size() > 1) {
+        const auto [m, sd] = mean_sd(v);
+        other_means.push_back(m);
+        other_variance += sd * sd / static_cast<double>(v.size());
+      }
+    if (!other_means.empty() && values.size() > 1) {
+      std::sort(other_means.begin(), other_means.end());
+      const std::size_t half = other_means.size() / 2, k = other_means.size();
+      const double reference = k % 2 ? other_means[half] : 0.5 * (other_means[half - 1] + other_means[half]);
+      const double reference_variance = (k > 2 ? std::acos(0.0) : 1.0) * other_variance / static_cast<double>(k * k);
+      const double se = std::sqrt(c.sd * c.sd / static_cast<double>(values.size()) + reference_variance);
+      c.offset_z = se > 0 ? (c.mean - reference) / se : 0.0;
     }
+    std::tie(c.trend_per_run, c.trend_z) = trend(values);
     out.push_back(c);
   }
   return out;
@@ -211,11 +262,11 @@ void write_fleet_report(const std::vector<FleetRun>& runs, const FleetStats& sta
     std::size_t beyond = 0;
     const std::string chart = control_chart(runs, s, colors, beyond);
     std::string apart;
-    const std::string stations = comparison_table(compare_stations(runs, key), s.unit, apart);
+    const std::string stations = comparison_table(compare_stations(runs, key), key, s.unit, apart);
     apart_all += apart;
     sections += fmt::format(
         "<section class=\"measurement\" id=\"m-{0}\"><h3>{0} ({1})</h3><p>n {2}, mean {3}, sd {4}, min {5}, max {6}; limits {7} .. {8}; "
-        "Cpk <b>{9}</b>; {10} run{11} beyond the control limits{12}.</p>{13}{14}{15}<ul>{16}</ul></section>",
+        "Cpk <b>{9}</b>; {10} run{11} beyond the control limits{12}.</p>{13}{14}{15}<ul class=\"apart\">{16}</ul></section>",
         markup_escape(s.name), markup_escape(s.unit), s.count, num(s.mean), num(s.sd), num(s.min), num(s.max), opt(s.low), opt(s.high),
         s.cpk ? fmt::format("{:.2f}", *s.cpk) : std::string("-"), beyond, beyond == 1 ? "" : "s",
         s.limits_differ ? "; some runs were judged against other limits than those in force" : "", chart, histogram(runs, s), stations,

@@ -16,16 +16,20 @@ namespace ldvrig::rig {
 // The key measurements: those charted, where the runs have them.
 const std::vector<std::string>& fleet_key_measurements();
 
-// A station stands apart in a measurement when its mean differs from the other stations' by more
-// than this many standard errors of the difference.
-constexpr double kStationStandsApartZ = 3.0;
+// A station stands apart in a measurement when its values trend over its runs (the fixture drifts)
+// or its mean is offset from the other stations': by more than these many standard errors.
+constexpr double kStationTrendZ = 3.5;
+constexpr double kStationOffsetZ = 4.0;
 
 struct StationComparison {
   std::string station;
   std::size_t count = 0;
   double mean = 0, sd = 0;
-  double z = 0;  // (its mean - the others') / the standard error of that difference; 0 alone
-  bool stands_apart() const { return std::abs(z) > kStationStandsApartZ; }
+  double offset_z = 0;  // (its mean - the others' median mean) / the standard error of that difference; 0 alone
+  double trend_per_run = 0, trend_z = 0;  // over its runs in time order: Theil-Sen's slope, Spearman's rho * sqrt(n - 1)
+  bool drifts() const { return std::abs(trend_z) > kStationTrendZ; }
+  bool offset() const { return std::abs(offset_z) > kStationOffsetZ; }
+  bool stands_apart() const { return drifts() || offset(); }
 };
 std::vector<StationComparison> compare_stations(const std::vector<FleetRun>& runs, const std::string& measurement);
 

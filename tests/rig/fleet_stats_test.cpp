@@ -1,0 +1,117 @@
+// The fleet's statistics and its report, from runs in a station's SQLite store: figures worked out
+// by hand, and a drifting station among synthetic ones.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "ldvrig/rig/records/fleet_report.hpp"
+#include "ldvrig/rig/records/fleet_stats.hpp"
+#include "synthetic_fleet.hpp"
+
+namespace ldvrig::rig {
+namespace {
+
+std::filesystem::path fresh_db(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ldvrig-fleet-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::filesystem::remove(dir / name);
+  return dir / name;
+}
+
+// One run of one measurement x (limits [low, high] of limits file VERSION).
+void add_run(ResultStore& s, const std::string& id, const std::string& serial, const std::string& station, const std::string& started,
+             double x, double low, double high, const std::string& version) {
+  const bool pass = x >= low && x <= high;
+  s.begin_run({id, "fat", serial, station, "op", started, "{}", "", "fat 1.2", "ldv-acceptance " + version});
+  s.add_phase(id, {"bench_fit", pass ? PhaseOutcome::kPass : PhaseOutcome::kFail, started, started, "",
+                   {{"x", "deg", "bench_fit", x, low, high, pass ? MeasurementOutcome::kPass : MeasurementOutcome::kFail}}});
+  s.end_run(id, pass ? TestOutcome::kPass : TestOutcome::kFail, started, "");
+}
+
+TEST(FleetStats, TheFiguresAreThoseWorkedOutByHand) {
+  const auto store = open_sqlite_store(fresh_db("hand.db"));
+  // DUT A passes; B fails, then passes its retest; C fails twice. Values 4, 12, 5, 11, 13 of x.
+  add_run(*store, "r1", "A", "ST-1", "2026-11-02T08:00:00Z", 4, 0, 10, "1.0");
+  add_run(*store, "r2", "B", "ST-1", "2026-11-02T09:00:00Z", 12, 0, 10, "1.0");
+  add_run(*store, "r3", "B", "ST-2", "2026-11-02T10:00:00Z", 5, 0, 10, "1.0");
+  add_run(*store, "r4", "C", "ST-2", "2026-11-02T11:00:00Z", 11, 0, 10, "1.0");
+  add_run(*store, "r5", "C", "ST-2", "2026-11-02T12:00:00Z", 13, 0, 14, "1.1");  // judged by new limits, and passes
+  store->begin_run({"r6", "fat", "D", "ST-1", "op", "2026-11-02T13:00:00Z", "{}", "", "fat 1.2", "ldv-acceptance 1.1"});  // unfinished
+  const std::vector<FleetRun> runs = load_fleet(*store, {});
+  ASSERT_EQ(runs.size(), 5u);
+  const FleetStats s = fleet_stats(runs);
+  ASSERT_EQ(s.measurements.size(), 1u);
+  const MeasurementStats& x = s.measurements[0];
+  EXPECT_EQ(x.count, 5u);
+  EXPECT_DOUBLE_EQ(x.mean, 9.0);
+  const double sd = std::sqrt((25 + 9 + 16 + 4 + 16) / 4.0);
+  EXPECT_NEAR(x.sd, sd, 1e-12);
+  EXPECT_EQ(x.min, 4);
+  EXPECT_EQ(x.max, 13);
+  EXPECT_EQ(x.low, 0);  // the latest run's limits are those in force
+  EXPECT_EQ(x.high, 14);
+  ASSERT_TRUE(x.cpk);
+  EXPECT_NEAR(*x.cpk, (14 - 9.0) / (3 * sd), 1e-12);
+  EXPECT_TRUE(x.limits_differ);
+  EXPECT_EQ(x.limits_versions, (std::map<std::string, std::size_t>{{"ldv-acceptance 1.0", 4}, {"ldv-acceptance 1.1", 1}}));
+
+  const auto yield = [&](const std::string& by, const std::string& key) {
+    for (const YieldRow& y : s.yields)
+      if (y.by == by && y.key == key) return y;
+    ADD_FAILURE() << "no yield row " << by << " " << key;
+    return YieldRow{};
+  };
+  const YieldRow all = yield("all", "all");
+  EXPECT_EQ(all.runs, 5u);
+  EXPECT_EQ(all.duts, 3u);
+  EXPECT_EQ(all.first_pass, 1u);  // A
+  EXPECT_EQ(all.final_pass, 3u);  // A, B after its retest, C under the new limits
+  const YieldRow st2 = yield("station", "ST-2");  // B's retest (passed first there), C twice
+  EXPECT_EQ(st2.duts, 2u);
+  EXPECT_EQ(st2.first_pass, 1u);
+  EXPECT_EQ(st2.final_pass, 2u);
+  const YieldRow old_limits = yield("limits", "ldv-acceptance 1.0");
+  EXPECT_EQ(old_limits.duts, 3u);
+  EXPECT_EQ(old_limits.final_pass, 2u);  // C's last run under 1.0 failed
+
+  ASSERT_EQ(s.failures.size(), 2u);
+  EXPECT_EQ(s.failures[0].run.info.id, "r2");
+  ASSERT_EQ(s.failures[0].failed.size(), 1u);
+  EXPECT_EQ(s.failures[0].failed[0].name, "x");
+  EXPECT_EQ(s.failures[0].failed[0].value, 12);
+  EXPECT_EQ(s.failures[1].run.info.id, "r4");
+}
+
+TEST(FleetStats, AMeasurementWithoutSpreadOrLimitsHasNoCpk) {
+  const auto store = open_sqlite_store(fresh_db("nocpk.db"));
+  add_run(*store, "r1", "A", "ST-1", "2026-11-02T08:00:00Z", 5, 0, 10, "1.0");
+  add_run(*store, "r2", "B", "ST-1", "2026-11-02T09:00:00Z", 5, 0, 10, "1.0");
+  EXPECT_FALSE(fleet_stats(load_fleet(*store, {})).measurements.at(0).cpk);
+}
+
+// Over ten fleets of four stations: the drifting station is named in dtheta1 in each, and no
+// station is named in any key measurement of fleets without a drift.
+TEST(FleetReport, ADriftingStationStandsApartAndNoOtherStationDoes) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    for (const int drifting : {2, -1}) {
+      const auto store = open_sqlite_store(fresh_db("fleet-" + std::to_string(seed) + std::to_string(drifting) + ".db"));
+      testing::FleetOptions o;
+      o.seed = seed;
+      o.drifting_station = drifting;
+      testing::write_fleet(*store, o);
+      const std::vector<FleetRun> runs = load_fleet(*store, {});
+      for (const std::string& key : fleet_key_measurements())
+        for (const StationComparison& c : compare_stations(runs, key)) {
+          const bool drifter = key == "dtheta1_deg" && c.station == testing::station_name(2) && drifting == 2;
+          EXPECT_EQ(c.stands_apart(), drifter) << "seed " << seed << " " << key << " " << c.station << " offset z " << c.offset_z
+                                               << " trend z " << c.trend_z;
+        }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ldvrig::rig
