@@ -51,7 +51,7 @@ add_test(NAME Postgres.ClusterDestroy COMMAND ${CMAKE_SOURCE_DIR}/scripts/with-p
 set_tests_properties(Postgres.ClusterStart PROPERTIES FIXTURES_SETUP postgres TIMEOUT 120)
 set_tests_properties(Postgres.ClusterDestroy PROPERTIES FIXTURES_CLEANUP postgres TIMEOUT 120)
 pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
-add_executable(postgres_tests rig/postgres_store_test.cpp rig/postgres_cli_test.cpp)
+add_executable(postgres_tests rig/postgres_store_test.cpp rig/postgres_cli_test.cpp rig/postgres_load_test.cpp)
 target_link_libraries(postgres_tests PRIVATE ldvrig_synthetic_fleet PkgConfig::LIBPQ GTest::gmock GTest::gtest_main)
 target_compile_definitions(postgres_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans"
   LDVRIG_WITH_POSTGRES="${CMAKE_SOURCE_DIR}/scripts/with-postgres.sh")
