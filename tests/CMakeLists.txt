@@ -54,7 +54,7 @@ pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
 add_executable(postgres_tests rig/postgres_store_test.cpp rig/postgres_cli_test.cpp rig/postgres_load_test.cpp)
 target_link_libraries(postgres_tests PRIVATE ldvrig_synthetic_fleet PkgConfig::LIBPQ GTest::gmock GTest::gtest_main)
 target_compile_definitions(postgres_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans"
-  LDVRIG_WITH_POSTGRES="${CMAKE_SOURCE_DIR}/scripts/with-postgres.sh")
+  LDVRIG_WITH_POSTGRES="${CMAKE_SOURCE_DIR}/scripts/with-postgres.sh" LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
 add_dependencies(postgres_tests ldvrig)
 gtest_discover_tests(postgres_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED postgres
   ENVIRONMENT "LDVRIG_TEST_PGHOST=${LDVRIG_TEST_PGHOST}")

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <thread>
 
 #include "ldvrig/rig/records/result_store.hpp"
@@ -85,6 +87,29 @@ TEST(PostgresStore, KeepsWhatTheSqliteStoreKeeps) {
     EXPECT_EQ(ids(pg->runs(f)), ids(lite->runs(f)));
     EXPECT_FALSE(pg->runs(f).empty());
   }
+}
+
+// docs/results.md's table of the schema, row by row, against the database's own columns.
+TEST(PostgresStore, TheSchemaIsTheOneDocsResultsMdGives) {
+  TestDatabase db;
+  open_postgres_store(db.uri());
+  std::ifstream doc(std::string(LDVRIG_DOCS_DIR) + "/results.md");
+  std::string line;
+  std::map<std::string, std::string> documented;
+  bool in_table = false;
+  while (std::getline(doc, line)) {
+    if (line == "| table | columns |") in_table = true;
+    else if (in_table && line.rfind("| ", 0) == 0 && line.find("---") == std::string::npos) {
+      const std::size_t bar = line.find(" | ");
+      documented[line.substr(2, bar - 2)] = line.substr(bar + 3, line.size() - bar - 5);
+    } else if (in_table && line.rfind("|", 0) != 0) break;
+  }
+  ASSERT_EQ(documented.size(), 6u);
+  std::map<std::string, std::string> actual;
+  for (const auto& row : Sql(db.uri()).rows("SELECT table_name, string_agg(column_name, ', ' ORDER BY ordinal_position) FROM "
+                                            "information_schema.columns WHERE table_schema = 'public' GROUP BY table_name"))
+    actual[row[0]] = row[1];
+  EXPECT_EQ(actual, documented);
 }
 
 TEST(PostgresStore, StationsConnectingAtOnceMigrateTheDatabaseOnce) {

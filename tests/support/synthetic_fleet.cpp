@@ -61,8 +61,8 @@ std::string time_after(const std::string& first_day, std::size_t minutes) {
 void write_run(rig::ResultStore& store, const FleetOptions& o, std::size_t station, std::size_t index, const std::string& serial,
                bool fail, std::mt19937_64& rng, std::vector<std::string>& ids) {
   std::normal_distribution<double> unit(0.0, 1.0);
-  // Stations take turns; a run every 20 minutes on each, so a station's 60 runs span a day or so.
-  const std::string started = time_after(o.first_day, (index * o.stations + station) * 20 / o.stations);
+  // A run every two hours on each station, the stations in turn: 60 runs span five days.
+  const std::string started = time_after(o.first_day, index * 120 + station * 120 / o.stations);
   rig::RunInfo info{fmt::format("fat-{}-{:016x}", serial, rng()), "fat", serial, station_name(station), "synthetic", started,
                     R"({"version":"synthetic"})", "", "fat 1.2", "ldv-acceptance 1.0"};
   store.begin_run(info);

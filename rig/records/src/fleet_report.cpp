@@ -117,7 +117,9 @@ std::string yield_over_time(const std::vector<FleetRun>& runs, const std::map<st
     for (std::size_t d = 0; d < all_days.size(); ++d)
       if (const auto it = by_day.find(all_days[d]); it != by_day.end())
         s.points.emplace_back(static_cast<double>(d), 100.0 * it->second.first / it->second.second);
+    ChartSeries dots{"", s.color, s.points, false};  // a day alone shows too
     series.push_back(std::move(s));
+    series.push_back(std::move(dots));
   }
   const std::string span = all_days.empty() ? "" : all_days.front() + " (day 0) to " + all_days.back();
   return svg_chart("Pass rate of the runs per day", "day, " + span, "runs passed (%)", series);
