@@ -30,9 +30,10 @@ inline std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-inline Result run_ldvrig(const std::string& args, const std::filesystem::path& scratch) {
+// env: VAR=VALUE pairs (each followed by a space) set for this run only.
+inline Result run_ldvrig(const std::string& args, const std::filesystem::path& scratch, const std::string& env = "") {
   const auto out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string cmd = std::string(LDVRIG_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const std::string cmd = env + std::string(LDVRIG_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }

@@ -98,6 +98,27 @@ TEST(ResultsCommands, ListShowExportAndStatsSayTheSameOfEitherBackend) {
   same("results show --json " + id);
 }
 
+// libpq's own ways of naming a database and its password work through ldvrig: a service file and a
+// password file, with no password on the command line.
+TEST(ResultsCommands, AServiceNameAndAPasswordFileWork) {
+  TestDatabase db;
+  rig::open_postgres_store(db.uri());
+  Sql admin(db.uri());
+  const std::string role = make_station_role(admin, "svc_" + db.name().substr(2, 12), "from-the-pass-file");
+  const auto dir = scratch();
+  std::ofstream(dir / "pg_service.conf") << "[factory]\nhost=" << pg_host() << "\ndbname=" << db.name() << "\nuser=" << role << "\n";
+  std::ofstream(dir / "pgpass") << "*:*:*:" << role << ":from-the-pass-file\n";
+  std::filesystem::permissions(dir / "pgpass", std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  const std::string env = "PGSERVICEFILE=" + (dir / "pg_service.conf").string() + " PGPASSFILE=" + (dir / "pgpass").string() + " ";
+  const Result ok = run_ldvrig("results list --db service=factory", dir, env);
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_THAT(ok.out, HasSubstr("0 runs"));
+  std::ofstream(dir / "pgpass") << "*:*:*:" << role << ":a-wrong-one\n";
+  const Result refused = run_ldvrig("results list --db service=factory", dir, env);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("password authentication failed for user \"" + role + "\""));
+}
+
 TEST(ResultsSync, TheServerStoppedHalfWayEndsWithExit2AndTheNextSyncCompletes) {
   const auto dir = scratch();
   // A cluster of this test's own, to stop.

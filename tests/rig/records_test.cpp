@@ -9,6 +9,7 @@
 #include <string>
 
 #include "ldvrig/rig/files/utf8.hpp"
+#include "ldvrig/rig/records/database_name.hpp"
 #include "ldvrig/rig/records/result_store.hpp"
 #include "ldvrig/rig/records/run_id.hpp"
 
@@ -109,4 +110,30 @@ TEST(Utf8, WellFormedOnly) {
   EXPECT_FALSE(is_valid_utf8("\xED\xA0\x80"));      // a surrogate
   EXPECT_FALSE(is_valid_utf8("\xF4\x90\x80\x80"));  // above U+10FFFF
   EXPECT_FALSE(is_valid_utf8("ab\xE2\x82"));        // cut short
+}
+
+// Database names: which are PostgreSQL's, and each form shown without its password.
+TEST(DatabaseName, PasswordsAreTakenOutOfEveryForm) {
+  EXPECT_TRUE(is_postgres_name("postgresql://db.factory/ldvrig"));
+  EXPECT_TRUE(is_postgres_name("postgres://u@h/d"));
+  EXPECT_TRUE(is_postgres_name("service=factory"));
+  EXPECT_TRUE(is_postgres_name("host=db.factory dbname=ldvrig"));
+  EXPECT_FALSE(is_postgres_name("out/results.db"));
+  EXPECT_FALSE(is_postgres_name("/srv/a=b/results.db"));
+  EXPECT_FALSE(is_postgres_name("results=old.db"));  // not a libpq keyword: a file
+  const std::vector<std::pair<std::string, std::string>> shown{
+      {"postgresql://station3:s3cret@db.factory:5433/ldvrig?sslmode=require", "postgresql://station3@db.factory:5433/ldvrig?sslmode=require"},
+      {"postgresql://station3:p%40ss@db/ldvrig", "postgresql://station3@db/ldvrig"},
+      {"postgresql://station3@db/ldvrig?password=s3cret&sslmode=require", "postgresql://station3@db/ldvrig?sslmode=require"},
+      {"postgresql:///ldvrig?password=s3cret", "postgresql:///ldvrig"},
+      {"postgres://u:pw@/d?host=/tmp/x", "postgres://u@/d?host=/tmp/x"},
+      {"host=db dbname=ldvrig password=s3cret user=station3", "host=db dbname=ldvrig user=station3"},
+      {"host=db password = 'it\\'s s3cret' dbname=ldvrig", "host=db dbname=ldvrig"},
+      {"service=factory", "service=factory"},
+      {"out/results.db", "out/results.db"},
+  };
+  for (const auto& [given, expected] : shown) {
+    EXPECT_EQ(without_password(given), expected) << given;
+    EXPECT_EQ(without_password(given).find("s3cret"), std::string::npos);
+  }
 }

@@ -122,3 +122,23 @@ TEST(StationConfig, DevicesOnOneLineNeedTheirOwnUnitIdsAndOneSetOfSettings) {
                                       "serial_port = \"/dev/ttyUSB1\"\nbaud = 9600\nunit_id = 2")),
             "no error");
 }
+
+// [results]: the station's own database and the factory's shared one, as written; a misspelt key
+// is refused with the right one suggested; the shared database must be another.
+TEST(StationConfig, ResultsNameTheStationsDatabaseAndTheSharedOne) {
+  ldvrig::test::TempDir d;
+  const std::string ok = example_text();
+  const auto p = d.path() / "station.toml";
+  std::ofstream(p) << ok;
+  EXPECT_EQ(StationConfig::load(p).results_db, "");
+  EXPECT_EQ(StationConfig::load(p).results_shared, "");
+  const std::string results = "\n[results]\ndb = \"results.db\"\nshared = \"postgresql://station3@db.factory/ldvrig\"\n";
+  std::ofstream(p) << ok + results;
+  const StationConfig c = StationConfig::load(p);
+  EXPECT_EQ(c.results_db, "results.db");
+  EXPECT_EQ(c.results_shared, "postgresql://station3@db.factory/ldvrig");
+  EXPECT_THAT(load_error(d.path(), ok + "\n[results]\ndbb = \"x.db\"\n"), HasSubstr("results.dbb: unknown key; did you mean db?"));
+  EXPECT_THAT(load_error(d.path(), ok + "\n[results]\ndb = \"x.db\"\nshared = \"x.db\"\n"),
+              HasSubstr("results.shared: is the station's own database"));
+  EXPECT_THAT(load_error(d.path(), ok + "\n[results]\ndb = 3\n"), HasSubstr("results.db"));
+}
