@@ -6,6 +6,7 @@
 #                                               PGDATABASE set (and LDVRIG_TEST_PGHOST), stop and remove
 #                                               the cluster; exits with COMMAND's code
 #   scripts/with-postgres.sh start DIR          make a cluster in DIR (if DIR has none) and start it
+#   scripts/with-postgres.sh fresh DIR          destroy whatever DIR holds (a cluster left by a killed run), then start
 #   scripts/with-postgres.sh stop DIR           stop it (fast shutdown), keep it
 #   scripts/with-postgres.sh destroy DIR        stop it if it runs and remove DIR
 #
@@ -51,9 +52,14 @@ destroy() {
   rm -rf "$1"
 }
 
+fresh() {
+  destroy "$1"
+  start "$1"
+}
+
 case "${1:-}" in
-  start | stop | destroy)
-    [ $# -eq 2 ] || { echo "usage: $0 start|stop|destroy DIR" >&2; exit 2; }
+  start | stop | destroy | fresh)
+    [ $# -eq 2 ] || { echo "usage: $0 start|stop|destroy|fresh DIR" >&2; exit 2; }
     "$1" "$2"
     ;;
   "" | -h | --help)

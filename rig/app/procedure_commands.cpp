@@ -117,7 +117,7 @@ void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const st
   fmt::print("database: {} (run {})\n", shown_database(db), r.run_id);
   std::fflush(stdout);
   if (!shared.empty()) sync_after_run(db, shared);
-  if (r.outcome != rig::TestOutcome::kPass) throw ProcedureOutcome(rig::exit_code(r.outcome));
+  if (r.outcome != rig::TestOutcome::kPass) throw ProcedureOutcome{rig::exit_code(r.outcome)};
 }
 
 }  // namespace

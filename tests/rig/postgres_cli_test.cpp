@@ -20,13 +20,7 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-std::filesystem::path scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::temp_directory_path() / ("ldvrig-pgcli-" + std::to_string(getpid()) + "-" + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path scratch() { return test::scratch_for_this_test("ldvrig-pgcli"); }
 
 // ldvrig run with these arguments, directly (no shell, whose own command line would show them),
 // its output into files; the process ids of it and its children while it runs go to watch.

@@ -6,13 +6,25 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace ldvrig::test {
+
+// A fresh folder for the test that is running: /tmp/PREFIX-PID-TEST.
+inline std::filesystem::path scratch_for_this_test(const std::string& prefix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto dir = std::filesystem::temp_directory_path() / (prefix + "-" + std::to_string(getpid()) + "-" + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
 
 inline std::string pg_host() {
   const char* host = std::getenv("LDVRIG_TEST_PGHOST");

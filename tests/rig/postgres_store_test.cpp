@@ -22,13 +22,7 @@ using ::testing::Not;
 using test::Sql;
 using test::TestDatabase;
 
-std::filesystem::path scratch() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::temp_directory_path() / ("ldvrig-pg-" + std::to_string(getpid()) + "-" + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path scratch() { return test::scratch_for_this_test("ldvrig-pg"); }
 
 // Everything a run's summary holds but where it was synced to, which differs between a station's store and the shared one.
 std::string summary_text(const RunSummary& r) {
