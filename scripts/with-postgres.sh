@@ -63,7 +63,7 @@ case "${1:-}" in
     "$1" "$2"
     ;;
   "" | -h | --help)
-    sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'
     ;;
   *)
     dir=$(mktemp -d /tmp/ldvrig-pg.XXXXXX)
