@@ -1,5 +1,5 @@
 // ldvrig's commands against a real PostgreSQL: the results commands read the same from either
-// backend; sync when the server stops half-way; a FAT whose shared database is unreachable, and one
+// backend; a sync killed, and one whose server stops half-way; a FAT whose shared database is unreachable, and one
 // whose shared database takes a password that must not show anywhere.
 #include <dirent.h>
 #include <fcntl.h>
@@ -113,7 +113,7 @@ TEST(ResultsCommands, AServiceNameAndAPasswordFileWork) {
   EXPECT_THAT(refused.err, HasSubstr("password authentication failed for user \"" + role + "\""));
 }
 
-TEST(ResultsSync, TheServerStoppedHalfWayEndsWithExit2AndTheNextSyncCompletes) {
+TEST(ResultsSync, AKilledSyncAndAServerStoppedHalfWayLoseNothingAndTheNextSyncCompletes) {
   const auto dir = scratch();
   // A cluster of this test's own, to stop.
   const std::string cluster = "/tmp/ldvrig-pgstop-" + std::to_string(getpid());
@@ -130,8 +130,16 @@ TEST(ResultsSync, TheServerStoppedHalfWayEndsWithExit2AndTheNextSyncCompletes) {
   const std::vector<std::string> ids = ldvrig::testing::write_station_runs(*rig::open_sqlite_store(local), o, 0, 1500);
   rig::open_postgres_store(uri);  // migrated, so that the count below can be read from the start
 
+  const auto uploaded = [&] { return std::stoi(Sql(uri).value("SELECT COUNT(*) FROM run_ends")); };
+  // First the sync is killed (SIGKILL: no chance to tidy up), then the next one has its server stopped under it.
+  Direct killed({"-q", "results", "sync", "--db", local, "--to", uri}, dir);
+  ASSERT_TRUE(eventually([&] { return uploaded() >= 10; }, std::chrono::seconds(60)));
+  kill(killed.pid, SIGKILL);
+  killed.wait_exit();
+  const int after_kill = uploaded();
+  EXPECT_EQ(Sql(uri).value("SELECT COUNT(*) FROM runs"), std::to_string(after_kill));  // no run without its end
   Direct sync({"-q", "results", "sync", "--db", local, "--to", uri}, dir);
-  ASSERT_TRUE(eventually([&] { return std::stoi(Sql(uri).value("SELECT COUNT(*) FROM run_ends")) >= 20; }, std::chrono::seconds(60)));
+  ASSERT_TRUE(eventually([&] { return uploaded() >= after_kill + 20; }, std::chrono::seconds(60)));
   ASSERT_EQ(std::system((script + "stop " + cluster).c_str()), 0);
   EXPECT_EQ(sync.wait_exit(), 2);
   const std::string err = slurp(dir / "err.txt");
@@ -162,7 +170,7 @@ TEST(ProcedureSync, WithTheSharedDatabaseUnreachableTheFatStillRecordsLocally) {
   TestDatabase db;
   const auto dir = scratch();
   const std::string local = (dir / "station.db").string();
-  const std::string unreachable = "postgresql://station@/results?host=" + (dir / "no-server").string() + "&connect_timeout=2";
+  const std::string unreachable = "postgresql://station@127.0.0.1:1/results?connect_timeout=5";  // refused: nothing listens on port 1
   Direct fat({"-q", "fat", "--sim", "--plan", kPlan, "--out", (dir / "fat").string(), "--db", local, "--shared-db", unreachable}, dir);
   ASSERT_EQ(fat.wait_exit(), 0) << slurp(dir / "out.txt") << slurp(dir / "err.txt");
   EXPECT_THAT(slurp(dir / "out.txt"), HasSubstr("FAT: PASS"));
