@@ -17,6 +17,12 @@ TEST(FleetReportPage, OpensInChromiumWithNoConsoleErrorAndNamesTheDriftingStatio
   std::filesystem::create_directories(dir);
   const auto db = dir / "fleet.db", page = dir / "fleet.html";
   ASSERT_EQ(std::system((std::string(LDVRIG_MAKE_FLEET) + " " + db.string() + " --stations 4 --runs 60 --drifting 2").c_str()), 0);
+  const Result stats = run_ldvrig("results stats --db " + db.string(), dir);
+  ASSERT_EQ(stats.exit_code, 0) << stats.err;
+  EXPECT_THAT(stats.out, HasSubstr("240 finished runs in " + db.string()));
+  EXPECT_THAT(stats.out, ::testing::ContainsRegex("dtheta1_deg +deg +240 .* ldv-acceptance 1.0 \\(240\\)"));
+  EXPECT_THAT(stats.out, ::testing::ContainsRegex("station +ST-03 +fat +60 +[0-9]+ +[0-9.]+ % +100.0 %"));
+  EXPECT_THAT(stats.out, HasSubstr("runs did not pass"));
   const Result made = run_ldvrig("results report --db " + db.string() + " --out " + page.string(), dir);
   ASSERT_EQ(made.exit_code, 0) << made.err;
   EXPECT_THAT(made.out, HasSubstr("(240 runs, 4 stations)"));
