@@ -194,7 +194,13 @@ TEST(ProcedureSync, AFatIsSyncedToTheSharedDatabaseAndItsPasswordShowsNowhere) {
   const std::string shared = db.uri(role, password);
   Direct fat({"fat", "--sim", "--plan", kPlan, "--out", (dir / "fat").string(), "--db", local, "--shared-db", shared, "--operator", "op"},
              dir);
-  std::set<std::string> seen;  // what ps would show while it runs
+  // Between its exec and its first instructions a process shows the argv it was given (docs/results.md
+  // says so, and to use a password file): ldvrig must have hidden the password soon after it started.
+  EXPECT_TRUE(eventually([&] {
+    const std::string cmdline = slurp("/proc/" + std::to_string(fat.pid) + "/cmdline");  // the test's own until the exec
+    return cmdline.find(std::string("fat\0--sim", 9)) != std::string::npos && cmdline.find(password) == std::string::npos;
+  }));
+  std::set<std::string> seen;  // what ps shows from then on, of ldvrig and the run of it under umockdev-wrapper
   while (waitpid(fat.pid, nullptr, WNOHANG) == 0) {
     for (const std::string& line : command_lines_holding(password)) seen.insert(line);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
