@@ -13,6 +13,7 @@ add_subdirectory(bench)
 add_subdirectory(records)
 add_subdirectory(nav_files)
 add_subdirectory(procedures)
+add_subdirectory(station)
 
 add_executable(ldvrig
   app/bench_args.cpp
@@ -27,15 +28,18 @@ add_executable(ldvrig
   app/paper_command.cpp
   app/plan_command.cpp
   app/procedure_commands.cpp
+  app/procedure_runner.cpp
   app/progress_bar.cpp
   app/results_command.cpp
   app/results_databases.cpp
   app/sim_bench_command.cpp
+  app/serve_command.cpp
   app/sim_drive_command.cpp
   app/station_check_command.cpp
+  app/station_findings.cpp
   app/simulated_bench.cpp
   app/simulated_ldv_bench.cpp
 )
-target_link_libraries(ldvrig PRIVATE ldvrig_procedures ldvrig_nav_files ldvrig_fixtures ldvrig_emulated_ldv CLI11::CLI11)
+target_link_libraries(ldvrig PRIVATE ldvrig_procedures ldvrig_station ldvrig_nav_files ldvrig_fixtures ldvrig_emulated_ldv CLI11::CLI11)
 target_include_directories(ldvrig PRIVATE ${CMAKE_BINARY_DIR}/generated)
 install(TARGETS ldvrig RUNTIME DESTINATION bin)

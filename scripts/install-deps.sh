@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtomlplusplus-dev
   libmodbus-dev mbpoll socat
   libusb-1.0-0-dev umockdev libumockdev-dev libglib2.0-dev libreaderwriterqueue-dev libisal-dev
-  libsqlite3-dev libpq-dev postgresql libssl-dev chromium
+  libsqlite3-dev libpq-dev postgresql libssl-dev libcpp-httplib-dev chromium
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

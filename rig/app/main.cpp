@@ -23,7 +23,7 @@ void run_under_umockdev_if_emulating_usb(int argc, char** argv) {
   if (std::getenv("LDVRIG_UNDER_UMOCKDEV") != nullptr) return;
   bool usb = false, sim = false;
   for (int i = 1; i < argc; ++i) {
-    for (const char* command : {"ldv", "fat", "checkout", "station"}) usb = usb || std::strcmp(argv[i], command) == 0;
+    for (const char* command : {"ldv", "fat", "checkout", "station", "serve"}) usb = usb || std::strcmp(argv[i], command) == 0;
     sim = sim || std::strcmp(argv[i], "--sim") == 0;
   }
   if (!usb || !sim) return;
@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
   ldvrig::app::add_results_command(app, global);
   ldvrig::app::add_plan_command(app, global);
   ldvrig::app::add_navigate_command(app, global);
+  ldvrig::app::add_serve_command(app, global);
 
   ldvrig::rig::install_interrupt_handlers();
   try {

@@ -7,10 +7,7 @@
 
 #include "commands.hpp"
 #include "ldvrig/base/data_dir.hpp"
-#include "ldvrig/rig/bench/certificates.hpp"
-#include "ldvrig/rig/procedures/procedure_needs.hpp"
-#include "ldvrig/rig/procedures/procedures.hpp"
-#include "ldvrig/rig/records/database_name.hpp"
+#include "procedure_runner.hpp"
 #include "progress_bar.hpp"
 #include "simulated_ldv_bench.hpp"
 
@@ -68,55 +65,38 @@ void print_summary(const rig::ProcedureResult& r, const std::string& verdict) {
   if (!r.calibration.empty()) fmt::print("calib:    {}\n", r.calibration.string());
 }
 
-// A database named in the station file: a file relative to the station file's folder.
-std::string station_database(const std::string& name, const rig::StationConfig& station, const std::string& fallback) {
-  if (name.empty()) return fallback;
-  if (rig::is_postgres_name(name) || std::filesystem::path(name).is_absolute()) return name;
-  return (station.file.parent_path() / name).string();
-}
-
-// After the run: its record is safe in the station's own database whatever the shared one does.
-void sync_after_run(const std::string& db, const std::string& shared) {
-  try {
-    const rig::SyncReport r = sync_databases(db, shared, false);
-    fmt::print("synced:   {} ({} run{} uploaded)\n", rig::without_password(shared), r.uploaded, r.uploaded == 1 ? "" : "s");
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "ldvrig: warning: the run is kept in {} but not synced to the shared database: {}\n"
-                       "  ldvrig results sync --db {} --to {} uploads it later\n",
-               shown_database(db), e.what(), shown_database(db), rig::without_password(shared));
-  }
-}
-
-// Opens the bench and the LDV (real or simulated), runs the procedure, prints the summary, and
-// turns the outcome into the exit code.
-void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const std::string& verdict_label,
-                   const std::function<rig::ProcedureNeeds(const rig::BenchPlan&)>& needs,
-                   const std::function<rig::ProcedureResult(rig::ProcedureSetup&)>& procedure) {
+// Opens the bench (real or simulated) and runs the procedure, prints the summary, and turns the
+// outcome into the exit code.
+void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const std::string& kind, const std::string& verdict_label) {
   if (!a.sim && !a.station) throw std::invalid_argument("say which bench: --station FILE or --sim");
   std::unique_ptr<SimulatedLdvBench> sim;
   if (a.sim)
     sim = std::make_unique<SimulatedLdvBench>(
         a.dut, a.sim_config ? fixtures::SimBenchConfig::load(*a.sim_config) : fixtures::SimBenchConfig::defaults());
   const rig::StationConfig station = sim ? sim->station() : rig::StationConfig::load(*a.station);
-  const rig::BenchPlan plan = rig::BenchPlan::load(a.plan);
-  const rig::TestLimits limits = rig::TestLimits::load(a.limits);
-  rig::check_certificates(station, rig::utc_now(), a.allow_expired_station);
-  rig::check_before_moving(needs(plan), plan, limits, station);  // the files first: before the database, the LDV, the bench
-  const std::string db = a.db ? *a.db : station_database(station.results_db, station, default_results_db().string());
-  const std::string shared = a.shared_db ? *a.shared_db : station_database(station.results_shared, station, "");
-  const std::unique_ptr<rig::ResultStore> store = open_store_for_writing(db);
-  fw::UsbContext usb;
-  fw::LdvDevice ldv(usb, a.serial);
-  rig::BenchSession session(station);
-  rig::ProgressBar bar(verdict_label + " " + ldv.identity().serial, !global.quiet);
-  rig::ProcedureSetup setup{session, ldv, plan, limits, *store, a.out, a.operator_name, global.command_line, a.time_limit_s,
-                            a.allow_expired_station, [&](double f, const std::string& doing) { bar.update(f, doing); }};
-  const rig::ProcedureResult r = procedure(setup);
+  ProcedureInputs in;
+  in.kind = kind;
+  in.serial = a.serial;
+  in.plan = a.plan;
+  in.limits = a.limits;
+  in.out = a.out;
+  in.calib = a.calib;
+  in.db = station_database(a.db, station.results_db, station, default_results_db().string());
+  in.operator_name = a.operator_name;
+  in.command_line = global.command_line;
+  in.time_limit_s = a.time_limit_s;
+  in.allow_expired_station = a.allow_expired_station;
+  const std::string shared = station_database(a.shared_db, station.results_shared, station, "");
+  rig::ProgressBar bar(verdict_label + " " + a.serial.value_or(""), !global.quiet);
+  in.progress = [&](double f, const std::string& doing) { bar.update(f, doing); };
+  const rig::ProcedureResult r = run_procedure_on(station, in);
   bar.finish();
   print_summary(r, verdict_label);
-  fmt::print("database: {} (run {})\n", shown_database(db), r.run_id);
+  if (kind == "checkout")
+    fmt::print("{}\n", r.outcome == rig::TestOutcome::kPass ? "GO: the stored calibration holds" : "NO-GO: do not drive with this calibration");
+  fmt::print("database: {} (run {})\n", shown_database(in.db), r.run_id);
   std::fflush(stdout);
-  if (!shared.empty()) sync_after_run(db, shared);
+  if (!shared.empty()) sync_after_run(in.db, shared);
   if (r.outcome != rig::TestOutcome::kPass) throw ProcedureOutcome{rig::exit_code(r.outcome)};
 }
 
@@ -139,13 +119,7 @@ void add_fat_command(CLI::App& app, const GlobalOptions& global) {
              "calib.json and the raw captures into --out, and a row into the results database.\n"
              "Exit code 0 PASS, 1 FAIL, 2 ERROR or TIMEOUT, 3 ABORTED.");
   add_procedure_options(cmd, *a);
-  cmd->callback([a, &global] {
-    run_procedure(*a, global, "FAT", rig::ProcedureNeeds::fat, [](rig::ProcedureSetup& s) {
-      rig::ProcedureResult r = rig::run_fat(s);
-      if (std::filesystem::exists(s.out_dir / "calib.json")) r.calibration = s.out_dir / "calib.json";
-      return r;
-    });
-  });
+  cmd->callback([a, &global] { run_procedure(*a, global, "fat", "FAT"); });
 }
 
 void add_checkout_command(CLI::App& app, const GlobalOptions& global) {
@@ -157,14 +131,7 @@ void add_checkout_command(CLI::App& app, const GlobalOptions& global) {
                   "parameters. Says GO (exit 0) or NO-GO (exit 1); writes record.json and report.html into --out.");
   add_procedure_options(cmd, *a);
   cmd->add_option("--calib", a->calib, "The stored calibration (calib.json of the FAT)")->required()->check(CLI::ExistingFile);
-  cmd->callback([a, &global] {
-    run_procedure(*a, global, "CHECKOUT", [](const rig::BenchPlan&) { return rig::ProcedureNeeds::checkout(); },
-                  [a](rig::ProcedureSetup& s) {
-      rig::ProcedureResult r = rig::run_checkout(s, *a->calib);
-      fmt::print("{}\n", r.outcome == rig::TestOutcome::kPass ? "GO: the stored calibration holds" : "NO-GO: do not drive with this calibration");
-      return r;
-    });
-  });
+  cmd->callback([a, &global] { run_procedure(*a, global, "checkout", "CHECKOUT"); });
 }
 
 }  // namespace ldvrig::app

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "commands.hpp"
+#include "ldvrig/rig/records/run_summary_json.hpp"
 #include "ldvrig/rig/files/whole_file.hpp"
 #include "ldvrig/rig/records/database_name.hpp"
 #include "ldvrig/rig/records/fleet_report.hpp"
@@ -60,13 +61,6 @@ void add_filter_options(CLI::App* cmd, ResultsArgs& a) {
   cmd->add_option("--kind", a.filter.kind, "Only this procedure")->check(CLI::IsMember({"fat", "checkout"}));
   cmd->add_option("--since", a.filter.since, "Started at or after (ISO 8601, UTC: 2026-12-01 or 2026-12-01T08:00:00Z)")->check(kSince);
   cmd->add_option("--until", a.filter.until, "Started at or before (ISO 8601, UTC; a date: to the end of that day)")->transform(kUntil);
-}
-
-nlohmann::json run_json(const rig::RunSummary& r) {
-  return {{"id", r.info.id}, {"kind", r.info.kind}, {"dut_serial", r.info.dut_serial}, {"station_id", r.info.station_id},
-          {"operator", r.info.operator_name}, {"started", r.info.started}, {"ended", r.ended},
-          {"outcome", r.outcome.empty() ? "(running or interrupted)" : r.outcome}, {"ended_because", r.ended_because},
-          {"record", r.info.record_path}, {"plan", r.info.plan}, {"limits", r.info.limits}, {"synced_to", r.synced_to}};
 }
 
 // A database written by an older ldvrig may hold text that is not UTF-8: shown with U+FFFD rather
@@ -172,7 +166,7 @@ void add_results_command(CLI::App& app, const GlobalOptions& global) {
     const auto runs = store->runs(la->filter);
     if (la->json) {
       nlohmann::json j = nlohmann::json::array();
-      for (const auto& r : runs) j.push_back(run_json(r));
+      for (const auto& r : runs) j.push_back(rig::run_summary_json(r));
       fmt::print("{}\n", as_text(j));
       return;
     }
@@ -203,7 +197,7 @@ void add_results_command(CLI::App& app, const GlobalOptions& global) {
     for (const auto& r : store->runs(all))
       if (r.info.id == sa->run_id) run = r;
     if (!run) throw std::runtime_error(shown_database(sa->db) + ": no run '" + sa->run_id + "'");
-    nlohmann::json j = run_json(*run);
+    nlohmann::json j = rig::run_summary_json(*run);
     for (const rig::PhaseRecord& p : store->phases(sa->run_id)) {
       nlohmann::json ms = nlohmann::json::array();
       for (const rig::Measurement& m : p.measurements)

@@ -8,17 +8,13 @@
 
 #include "bench_args.hpp"
 #include "commands.hpp"
-#include "ldvrig/firmware_iface/ldv_device.hpp"
-#include "ldvrig/rig/bench/certificates.hpp"
-#include "ldvrig/rig/bench/station_check.hpp"
-#include "ldvrig/rig/procedures/test_run.hpp"
 #include "simulated_ldv_bench.hpp"
+#include "station_findings.hpp"
 
 namespace ldvrig::app {
 
 namespace {
 
-namespace fw = firmware_iface;
 using Verdict = rig::StationFinding::Verdict;
 
 struct CheckArgs : BenchArgs {
@@ -26,32 +22,6 @@ struct CheckArgs : BenchArgs {
   std::optional<std::string> ldv_serial;
   std::optional<std::filesystem::path> sim_config;
 };
-
-rig::StationFinding check_ldv(const CheckArgs& a) {
-  if (a.no_ldv) return {"ldv", "identifies", Verdict::kWarn, "not checked (--no-ldv)"};
-  try {
-    fw::UsbContext usb;
-    fw::LdvDevice ldv(usb, a.ldv_serial);
-    const fw::Identity& id = ldv.identity();
-    return {"ldv", "identifies", Verdict::kOk,
-            fmt::format("{}: serial {}, protocol {}.{}, firmware {}, {:g} nm", ldv.describe(), id.serial, id.protocol_major,
-                        id.protocol_minor, id.firmware_version, id.wavelength_nm)};
-  } catch (const std::exception& e) {
-    return {"ldv", "identifies", Verdict::kFail, e.what()};
-  }
-}
-
-rig::StationFinding check_certificates(const rig::StationConfig& c) {
-  if (c.certificates.empty())
-    return {"station", "certificates", Verdict::kWarn, "none recorded ([[certificates]]): the FAT's truth has no traceable calibration"};
-  const std::vector<rig::Certificate> expired = rig::expired_certificates(c, rig::utc_now());
-  std::vector<std::string> all;
-  for (const rig::Certificate& x : c.certificates) all.push_back(fmt::format("{} {} due {}", x.instrument, x.id, x.due));
-  if (expired.empty()) return {"station", "certificates", Verdict::kOk, fmt::format("{}", fmt::join(all, "; "))};
-  std::vector<std::string> late;
-  for (const rig::Certificate& x : expired) late.push_back(fmt::format("{} ({} was due {})", x.instrument, x.id, x.due));
-  return {"station", "certificates", Verdict::kFail, fmt::format("expired: {}: a FAT refuses this station", fmt::join(late, "; "))};
-}
 
 }  // namespace
 
@@ -76,20 +46,12 @@ void add_station_command(CLI::App& app, const GlobalOptions&) {
       sim = std::make_unique<SimulatedLdvBench>(
           SimulatedDut{}, a->sim_config ? fixtures::SimBenchConfig::load(*a->sim_config) : fixtures::SimBenchConfig::defaults());
     const rig::StationConfig config = sim ? sim->station() : rig::StationConfig::load(*a->station);
-    std::vector<rig::StationFinding> findings;
-    {
-      rig::BenchSession session(config, rig::SessionMode::kReadOnly);  // reads only: moves and arms nothing
-      findings = rig::check_station(session);
-    }
-    findings.push_back(check_certificates(config));
-    findings.push_back(check_ldv(*a));
+    const std::vector<rig::StationFinding> findings = station_findings(config, !a->no_ldv, a->ldv_serial);
     std::vector<std::string> failed;
     for (const auto& f : findings)
       if (f.verdict == Verdict::kFail) failed.push_back(f.device + " " + f.check);
     if (a->json) {
-      nlohmann::json j = {{"station", config.id}, {"usable", failed.empty()}, {"checks", nlohmann::json::array()}};
-      for (const auto& f : findings) j["checks"].push_back({{"device", f.device}, {"check", f.check}, {"verdict", to_string(f.verdict)}, {"detail", f.detail}});
-      fmt::print("{}\n", j.dump(2));
+      fmt::print("{}\n", findings_json(config, findings).dump(2));
     } else {
       fmt::print("station {} ({})\n", config.id, config.file.string());
       std::size_t width = 6;  // the longest device name: "rotation" on a station of a drive per axis

@@ -108,6 +108,7 @@ Traceability trace_of(const ProcedureSetup& s) {
   t.operator_name = s.operator_name;
   t.command_line = s.command_line;
   t.plan = s.plan.name + " " + s.plan.version;
+  t.run_id = s.run_id;
   t.dut = identity_json(s.ldv.identity());
   t.station = station_json(s.bench.config());
   return t;
@@ -180,6 +181,7 @@ ProcedureResult run_fat(ProcedureSetup& s) {
   check_certificates(s.bench.config(), utc_now(), s.allow_expired_station);
   check_before_moving(ProcedureNeeds::fat(s.plan), s.plan, s.limits, s.bench.config());
   TestRun run("fat", trace_of(s), s.limits, s.store, s.out_dir);
+  run.set_event_sink(s.events);
   BenchAcquisition acq(s.bench, s.ldv, s.plan.rate_hz, s.out_dir);
   const int total = static_cast<int>(s.plan.poses.size()) + 4;
   int done = 0;
@@ -299,6 +301,7 @@ ProcedureResult run_checkout(ProcedureSetup& s, const std::filesystem::path& sto
   check_before_moving(ProcedureNeeds::checkout(), s.plan, s.limits, s.bench.config());
   const nav::LdvInstallation stored = read_calibration(stored_file, nav::kDesignInclinationRad);
   TestRun run("checkout", trace_of(s), s.limits, s.store, s.out_dir);
+  run.set_event_sink(s.events);
   BenchAcquisition acq(s.bench, s.ldv, s.plan.rate_hz, s.out_dir);
   const int total = static_cast<int>(s.plan.poses.size());
   int done = 0;

@@ -14,12 +14,12 @@ namespace {
 
 nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
+}  // namespace
+
 nlohmann::json measurement_json(const Measurement& m) {
   return {{"name", m.name}, {"phase", m.phase}, {"value", optional_json(m.value)}, {"unit", m.unit},
           {"low", optional_json(m.low)}, {"high", optional_json(m.high)}, {"outcome", to_string(m.outcome)}};
 }
-
-}  // namespace
 
 std::string utc_now() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -33,6 +33,11 @@ std::string utc_now() {
 void Phase::measure(const std::string& name, double value) {
   const Limit& l = limits_.at(name);
   measurements_.push_back({name, l.unit, name_, value, l.low, l.high, judge(value, l)});
+  if (events_) {
+    nlohmann::json event = measurement_json(measurements_.back());
+    event["type"] = "measurement";
+    events_(event);
+  }
 }
 
 TestRun::TestRun(std::string kind, Traceability trace, const TestLimits& limits, ResultStore& store, std::filesystem::path out_dir)
@@ -43,7 +48,7 @@ TestRun::TestRun(std::string kind, Traceability trace, const TestLimits& limits,
   info_.station_id = trace.station_id;
   info_.operator_name = trace.operator_name;
   info_.started = utc_now();
-  info_.id = new_run_id(kind, trace.dut_serial);
+  info_.id = trace.run_id.empty() ? new_run_id(kind, trace.dut_serial) : trace.run_id;
   info_.software = software_json().dump();
   info_.record_path = std::filesystem::absolute(record_path()).string();
   info_.plan = trace.plan;
@@ -75,7 +80,8 @@ void TestRun::phase(const std::string& name, const std::function<void(Phase&)>& 
   PhaseRecord rec;
   rec.name = name;
   rec.started = utc_now();
-  Phase p(name, limits_);
+  emit({{"type", "phase_started"}, {"name", name}, {"started", rec.started}});
+  Phase p(name, limits_, events_);
   std::exception_ptr error;
   try {
     body(p);
@@ -99,6 +105,8 @@ void TestRun::phase(const std::string& name, const std::function<void(Phase&)>& 
                                {"measurements", ms}, {"data", p.data()}});
   store_.add_phase(info_.id, rec);
   write_record();
+  emit({{"type", "phase_ended"}, {"name", name}, {"outcome", to_string(rec.outcome)}, {"ended", rec.ended},
+        {"error", rec.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(rec.error)}});
   if (error) std::rethrow_exception(error);
 }
 
@@ -109,6 +117,7 @@ void TestRun::skip(const std::string& name, const std::string& reason) {
                                {"error", reason}, {"measurements", nlohmann::json::array()}, {"data", nlohmann::json::object()}});
   store_.add_phase(info_.id, rec);
   write_record();
+  emit({{"type", "phase_ended"}, {"name", name}, {"outcome", "SKIP"}, {"ended", rec.ended}, {"error", reason}});
 }
 
 bool TestRun::any_phase_failed() const {

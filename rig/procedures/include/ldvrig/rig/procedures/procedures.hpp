@@ -27,6 +27,8 @@ struct ProcedureSetup {
   std::optional<double> time_limit_s;  // past it the run ends as TIMEOUT
   bool allow_expired_station = false;  // run on a station whose certificates have expired (the record says so)
   std::function<void(double fraction, const std::string& doing)> progress = [](double, const std::string&) {};
+  std::string run_id;   // announced by the front end before the run began (the station server); empty: a new one
+  RunEventSink events;  // phases and measurements as they happen (none by default)
 };
 
 struct ProcedureResult {

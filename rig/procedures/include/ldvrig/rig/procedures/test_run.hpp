@@ -21,12 +21,18 @@ namespace ldvrig::rig {
 struct Traceability {
   std::string dut_serial, dut_firmware, station_id, operator_name, command_line;
   std::string plan;  // "NAME VERSION" of the bench plan
+  std::string run_id;  // given by the front end that announced it (the station server); empty: a new one
   nlohmann::json dut, station;  // identity and configuration as found
 };
 
+// What a run tells a front end as it goes (the station server's event stream): {"type":
+// "phase_started"|"measurement"|"phase_ended", ...}, on the thread that runs the procedure.
+using RunEventSink = std::function<void(const nlohmann::json& event)>;
+
 class Phase {
  public:
-  explicit Phase(const std::string& name, const TestLimits& limits) : name_(name), limits_(limits) {}
+  Phase(const std::string& name, const TestLimits& limits, const RunEventSink& events = {})
+      : name_(name), limits_(limits), events_(events) {}
   // Judged against the limits file's entry of that name (which must exist).
   void measure(const std::string& name, double value);
   // Data of the phase for the record and the report; not judged.
@@ -36,6 +42,7 @@ class Phase {
  private:
   std::string name_;
   const TestLimits& limits_;
+  RunEventSink events_;
   std::vector<Measurement> measurements_;
   nlohmann::json data_ = nlohmann::json::object();
 };
@@ -44,6 +51,8 @@ class TestRun {
  public:
   TestRun(std::string kind, Traceability trace, const TestLimits& limits, ResultStore& store, std::filesystem::path out_dir);
 
+  // Where the run's events go (none by default).
+  void set_event_sink(RunEventSink events) { events_ = std::move(events); }
   // Runs a phase. An exception in its body makes the phase ERROR; it is recorded and rethrown.
   void phase(const std::string& name, const std::function<void(Phase&)>& body);
   // Records a phase as SKIP, with the reason.
@@ -65,14 +74,22 @@ class TestRun {
  private:
   void write_record();
 
+  void emit(const nlohmann::json& event) const {
+    if (events_) events_(event);
+  }
+
   RunInfo info_;
   const TestLimits& limits_;
+  RunEventSink events_;
   ResultStore& store_;
   std::filesystem::path out_dir_;
   nlohmann::json record_;
   std::vector<PhaseOutcome> outcomes_;
   std::vector<Measurement> measurements_;
 };
+
+// A measurement as the record, the results database's JSON and the event stream give it.
+nlohmann::json measurement_json(const Measurement& m);
 
 // UTC now as ISO 8601 ("2026-12-13T04:15:02Z").
 std::string utc_now();
