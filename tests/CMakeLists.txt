@@ -68,6 +68,14 @@ target_compile_definitions(cli_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig
 add_dependencies(cli_tests ldvrig make_fleet)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The station server (ldvrig serve --sim) over HTTP on loopback, as another tool drives it.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_executable(station_tests station/station_api_test.cpp station/station_parts_test.cpp)
+target_link_libraries(station_tests PRIVATE ldvrig_station PkgConfig::HTTPLIB GTest::gmock GTest::gtest_main)
+target_compile_definitions(station_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans")
+add_dependencies(station_tests ldvrig)
+gtest_discover_tests(station_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 # The installed program and its data, from a fresh prefix (tests/install/install_test.sh).
 add_test(NAME Install.TheInstalledProgramFindsItsDataUnderItsPrefix COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(Install.TheInstalledProgramFindsItsDataUnderItsPrefix PROPERTIES TIMEOUT 300)

@@ -207,7 +207,8 @@ StationServer::Answer StationServer::abort_run(const std::string& id, const std:
     request_abort("aborted from the station (POST /api/runs/" + id + "/abort)");
     return {202, {{"id", id}, {"aborting", true}}};
   }
-  if (is_run_id(id) && (std::filesystem::exists(options_.runs_dir / id) || board_.run().value("id", "") == id))
+  const nlohmann::json last = board_.run();
+  if (is_run_id(id) && (std::filesystem::exists(options_.runs_dir / id) || (last.is_object() && last.value("id", "") == id)))
     return {409, error_json("run " + id + " is not in progress")};
   return {404, error_json("no run " + id + " on this station")};
 }
@@ -244,7 +245,11 @@ void StationServer::routes() {
     res.set_header("Cache-Control", "no-store");
     res.set_content(kStationPage, "text/html; charset=utf-8");
   });
-  s.Get("/api/station", [this](const httplib::Request&, httplib::Response& res) { send_json(res, 200, backend_.station(busy_)); });
+  s.Get("/api/station", [this](const httplib::Request&, httplib::Response& res) {
+    nlohmann::json j = backend_.station(busy_);
+    j["event_clients"] = event_clients_.load();  // the pages (and tools) following the station now
+    send_json(res, 200, j);
+  });
   s.Get("/api/runs", [this](const httplib::Request& req, httplib::Response& res) {
     check_query_keys(req, {"serial", "limit"});
     const std::string serial = req.has_param("serial") ? req.get_param_value("serial") : "";

@@ -1,0 +1,380 @@
+// The station server's API as another tool drives it (docs/station-ui.md, "The API"): the real
+// `ldvrig serve --sim` over HTTP on loopback, every endpoint, the one-run rule, bad input, the
+// Origin and token rules, the runs folder, abort and SIGTERM, and many clients on the event stream.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <future>
+#include <set>
+
+#include "served_station.hpp"
+
+namespace ldvrig::test {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kQuickPlan = std::string(LDVRIG_TEST_PLANS_DIR) + "/fat-quick.toml";
+
+class StationApi : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("ldvrig-station-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" + std::to_string(getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) std::filesystem::remove_all(dir_);
+  }
+  std::string sim_args(const std::string& more = "") const {
+    return "--sim --listen 127.0.0.1:0 --runs-dir " + (dir_ / "runs").string() + " --db " + (dir_ / "results.db").string() +
+           " --fat-plan " + kQuickPlan + " " + more;
+  }
+  static std::string start_body(const std::string& procedure = "fat", const std::string& serial = "LDV-SIM-0001") {
+    return nlohmann::json{{"procedure", procedure}, {"serial", serial}, {"operator", "Ann Operator"}}.dump();
+  }
+  std::filesystem::path dir_;
+};
+
+nlohmann::json body_of(const httplib::Result& r) { return r ? nlohmann::json::parse(r->body, nullptr, false) : nlohmann::json(); }
+
+// Types in the order they came, each phase once.
+std::vector<std::string> types_of(const std::vector<StreamEvent>& events) {
+  std::vector<std::string> t;
+  for (const StreamEvent& e : events) t.push_back(e.type);
+  return t;
+}
+
+TEST_F(StationApi, AFatAndThenACheckoutStartedOverTheApiRunToPassAndEveryEndpointSaysSo) {
+  ServedStation station(dir_, sim_args());
+  ASSERT_GT(station.port, 0) << slurp(dir_ / "bg-err.txt");
+  EXPECT_EQ(body_of(station.get("/api/runs")), nlohmann::json::array());  // nothing run yet
+
+  auto followed = std::async(std::launch::async, [&] { return follow_events(station.port, "run_ended"); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the follower is connected before the run starts
+  const httplib::Result started = station.post("/api/runs", start_body());
+  ASSERT_TRUE(started);
+  ASSERT_EQ(started->status, 202) << started->body;
+  const std::string id = body_of(started)["id"];
+  EXPECT_THAT(id, ::testing::StartsWith("fat-LDV-SIM-0001-"));
+
+  // One run per station: a second start is refused, naming the run in progress.
+  const httplib::Result second = station.post("/api/runs", start_body("checkout"));
+  ASSERT_TRUE(second);
+  EXPECT_EQ(second->status, 409);
+  EXPECT_EQ(body_of(second)["run"], id);
+  // The record as it stands: no outcome yet.
+  ASSERT_TRUE(eventually([&] { return station.get("/api/runs/" + id)->status == 200; }));
+  EXPECT_TRUE(body_of(station.get("/api/runs/" + id))["outcome"].is_null());
+  // While the run holds the bench, the station's check is not run (it would read the bench).
+  EXPECT_TRUE(body_of(station.get("/api/station"))["check"].is_null());
+
+  const std::vector<StreamEvent> events = followed.get();
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front().type, "state");
+  ASSERT_EQ(events.back().type, "run_ended") << nlohmann::json(types_of(events)).dump();
+  EXPECT_EQ(events.back().data["outcome"], "PASS") << events.back().data.dump();
+  EXPECT_EQ(events.back().data["id"], id);
+  EXPECT_EQ(events.back().data["failed"], nlohmann::json::array());
+  EXPECT_LT(std::abs(events.back().data["bench_at_end"]["belt_mps"].get<double>()), 0.005);
+  // Every phase of the record began and ended on the stream, in order, each measurement with its outcome.
+  const nlohmann::json record = body_of(station.get("/api/runs/" + id));
+  EXPECT_EQ(record["outcome"], "PASS");
+  std::vector<std::string> began, ended, measured;
+  std::uint64_t last_seq = 0;
+  bool progress_with_eta = false;
+  for (const StreamEvent& e : events) {
+    if (e.type == "phase_started") began.push_back(e.data["name"]);
+    if (e.type == "phase_ended") ended.push_back(e.data["name"]);
+    if (e.type == "measurement") {
+      measured.push_back(e.data["name"]);
+      EXPECT_TRUE(e.data["outcome"] == "PASS" || e.data["outcome"] == "MARGINAL") << e.data.dump();
+    }
+    if (e.type == "progress" && e.data["remaining_s"].is_number() && e.data["elapsed_s"].get<double>() > 0) progress_with_eta = true;
+    if (e.type != "state") {
+      EXPECT_GT(e.data["seq"].get<std::uint64_t>(), last_seq);  // numbered, none twice
+      last_seq = e.data["seq"];
+    }
+  }
+  std::vector<std::string> phases, measurements;
+  for (const auto& p : record["phases"]) phases.push_back(p["name"]);
+  for (const auto& m : record["measurements"]) measurements.push_back(m["name"]);
+  EXPECT_EQ(began, phases);
+  EXPECT_EQ(ended, phases);
+  EXPECT_EQ(measured, measurements);
+  EXPECT_TRUE(progress_with_eta);
+
+  // The results database's list, newest first, with the report's address.
+  const nlohmann::json runs = body_of(station.get("/api/runs?serial=LDV-SIM-0001&limit=5"));
+  ASSERT_EQ(runs.size(), 1u) << runs.dump();
+  EXPECT_EQ(runs[0]["id"], id);
+  EXPECT_EQ(runs[0]["outcome"], "PASS");
+  EXPECT_EQ(runs[0]["report"], "/runs/" + id + "/report.html");
+  EXPECT_EQ(body_of(station.get("/api/runs?serial=OTHER")), nlohmann::json::array());
+  // The run's files.
+  const httplib::Result report = station.get("/runs/" + id + "/report.html");
+  ASSERT_TRUE(report);
+  EXPECT_EQ(report->status, 200);
+  EXPECT_EQ(report->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  EXPECT_NE(report->body.find("fat of LDV LDV-SIM-0001"), std::string::npos);
+  const httplib::Result calib = station.get("/runs/" + id + "/calib.json");
+  ASSERT_TRUE(calib);
+  EXPECT_EQ(calib->status, 200);
+  EXPECT_EQ(body_of(calib)["provenance"]["run_id"], id);
+  const httplib::Result frames = station.get("/runs/" + id + "/" + record["captures"][0]["file"].get<std::string>());
+  ASSERT_TRUE(frames);
+  EXPECT_EQ(frames->status, 200);
+  EXPECT_EQ(frames->body.size(), record["captures"][0]["bytes"].get<std::size_t>());
+  // The station: its identity, its check (the run has ended), the LDV connected.
+  const nlohmann::json s = body_of(station.get("/api/station"));
+  EXPECT_EQ(s["id"], "sim");
+  EXPECT_EQ(s["simulated"], true);
+  EXPECT_EQ(s["check"]["usable"], true) << s.dump();
+  ASSERT_EQ(s["ldvs"].size(), 1u) << s.dump();
+  EXPECT_EQ(s["ldvs"][0]["serial"], "LDV-SIM-0001");
+
+  // A checkout that names no calibration takes the serial's newest passing FAT's.
+  auto checkout_events = std::async(std::launch::async, [&] { return follow_events(station.port, "run_ended"); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const httplib::Result checkout = station.post("/api/runs", start_body("checkout"));
+  ASSERT_TRUE(checkout);
+  ASSERT_EQ(checkout->status, 202) << checkout->body;
+  const std::vector<StreamEvent> c = checkout_events.get();
+  ASSERT_FALSE(c.empty());
+  EXPECT_EQ(c.back().data["outcome"], "PASS") << c.back().data.dump();
+  bool named_calib = false;
+  for (const StreamEvent& e : c)
+    if (e.type == "run_started") named_calib = e.data["calib"] == (dir_ / "runs" / id / "calib.json").string();
+  EXPECT_TRUE(named_calib);
+  EXPECT_EQ(body_of(station.get("/api/runs?limit=1")).size(), 1u);
+  EXPECT_EQ(body_of(station.get("/api/runs?limit=1"))[0]["kind"], "checkout");
+  EXPECT_EQ(station.stop(), 3);
+}
+
+TEST_F(StationApi, BadRequestsAreRefusedNamingTheFieldAndStartNothing) {
+  ServedStation station(dir_, sim_args());
+  ASSERT_GT(station.port, 0) << slurp(dir_ / "bg-err.txt");
+  const std::vector<std::pair<std::string, std::string>> bad{  // body, the field named
+      {R"({"procedure": "fat", "operator": "Ann"})", "serial"},
+      {R"({"procedure": "fat", "serial": "LDV-SIM-0001-TOO-LONG", "operator": "Ann"})", "serial"},
+      {R"({"procedure": "fat", "serial": "LDV SIM", "operator": "Ann"})", "serial"},
+      {R"({"procedure": "fat", "serial": 17, "operator": "Ann"})", "serial"},
+      {R"({"procedure": "fat", "serial": "LDV-SIM-0001", "operator": ""})", "operator"},
+      {R"({"procedure": "fat", "serial": "LDV-SIM-0001", "operator": "Ann\u0007"})", "operator"},
+      {R"({"procedure": "fatt", "serial": "LDV-SIM-0001", "operator": "Ann"})", "procedure"},
+      {R"({"procedure": "fat", "seriall": "LDV-SIM-0001", "operator": "Ann"})", "seriall"},
+      {R"({"procedure": "fat", "serial": "LDV-SIM-0001", "operator": "Ann", "calib": "x.json"})", "calib"},
+      {R"({"procedure": "checkout", "serial": "LDV-SIM-0001", "operator": "Ann", "calib": "/nonexistent/calib.json"})", "calib"},
+      {R"({"procedure": "checkout", "serial": "LDV-SIM-0001", "operator": "Ann"})", "calib"},  // no FAT of it yet
+      {R"([1, 2])", ""},
+      {R"({"procedure": )", ""},
+  };
+  for (const auto& [body, field] : bad) {
+    const httplib::Result r = station.post("/api/runs", body);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 400) << body << " -> " << r->body;
+    const nlohmann::json j = body_of(r);
+    EXPECT_EQ(j.value("field", ""), field) << body << " -> " << r->body;
+    EXPECT_FALSE(j.value("error", "").empty()) << body;
+  }
+  EXPECT_THAT(body_of(station.post("/api/runs", bad[7].first))["error"].get<std::string>(), HasSubstr("did you mean serial?"));
+  for (const std::string query : {"limit=0", "limit=abc", "limit=1001", "serail=LDV", "serial=LDV%20SIM"}) {
+    const httplib::Result r = station.get("/api/runs?" + query);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 400) << query << " -> " << r->body;
+  }
+  EXPECT_THAT(body_of(station.get("/api/runs?serail=LDV"))["error"].get<std::string>(), HasSubstr("did you mean serial?"));
+  EXPECT_EQ(station.get("/api/nothing")->status, 404);
+  EXPECT_EQ(station.get("/api/runs/no-such-run")->status, 404);
+  EXPECT_EQ(station.post("/api/runs/no-such-run/abort", "{}")->status, 404);
+  EXPECT_EQ(body_of(station.get("/api/runs")), nlohmann::json::array());  // nothing started
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "runs") && !std::filesystem::is_empty(dir_ / "runs"));
+  EXPECT_EQ(station.stop(), 3);
+}
+
+TEST_F(StationApi, AnotherOriginOrAForeignHostNameCannotChangeTheStation) {
+  ServedStation station(dir_, sim_args());
+  ASSERT_GT(station.port, 0) << slurp(dir_ / "bg-err.txt");
+  httplib::Client c = station.client();
+  const std::string body = start_body();
+  // No Origin, another page's Origin, a form's body: refused before anything starts.
+  httplib::Result r = c.Post("/api/runs", body, "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 403) << r->body;
+  r = c.Post("/api/runs", {{"Origin", "http://evil.example"}}, body, "application/json");
+  EXPECT_EQ(r->status, 403) << r->body;
+  EXPECT_THAT(body_of(r)["error"].get<std::string>(), HasSubstr("another page cannot start or abort a run"));
+  r = c.Post("/api/runs", {{"Origin", station.origin()}}, body, "text/plain");
+  EXPECT_EQ(r->status, 403) << r->body;
+  r = c.Post("/api/runs", {{"Origin", station.origin()}}, "procedure=fat&serial=LDV-SIM-0001", "application/x-www-form-urlencoded");
+  EXPECT_EQ(r->status, 403) << r->body;
+  // A name rebound to 127.0.0.1 (DNS rebinding): its Host is not this station's, even where the Origin matches it.
+  r = c.Post("/api/runs", {{"Host", "evil.example:" + std::to_string(station.port)}, {"Origin", "http://evil.example:" + std::to_string(station.port)}},
+             body, "application/json");
+  EXPECT_EQ(r->status, 403) << r->body;
+  r = c.Get("/api/station", {{"Host", "evil.example:" + std::to_string(station.port)}});
+  EXPECT_EQ(r->status, 403) << r->body;
+  EXPECT_EQ(body_of(station.get("/api/runs")), nlohmann::json::array());
+  // localhost is this station too.
+  r = c.Get("/api/runs", {{"Host", "localhost:" + std::to_string(station.port)}});
+  EXPECT_EQ(r->status, 200) << r->body;
+  // The page forbids framing (another page cannot put it under its own buttons) and loads nothing from elsewhere.
+  const httplib::Result page = station.get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->get_header_value("X-Frame-Options"), "DENY");
+  EXPECT_THAT(page->get_header_value("Content-Security-Policy"), HasSubstr("frame-ancestors 'none'"));
+  EXPECT_THAT(page->body, ::testing::Not(::testing::ContainsRegex("(src|href)=\"(https?:)?//")));
+  EXPECT_EQ(station.stop(), 3);
+}
+
+TEST_F(StationApi, OffLoopbackEveryRequestButThePageNeedsTheToken) {
+  // Without a token the server will not listen beyond loopback.
+  Result r = run_ldvrig("serve " + sim_args().replace(sim_args().find("127.0.0.1:0"), 11, "0.0.0.0:0"), dir_);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--token-file"));
+  const auto token_file = dir_ / "token";
+  std::ofstream(token_file) << "0123456789abcdef0123456789abcdef\n";
+  chmod(token_file.c_str(), 0644);
+  const std::string off_loopback = "--token-file " + token_file.string() + " " + sim_args();
+  const std::string args = off_loopback.substr(0, off_loopback.find("127.0.0.1:0")) + "0.0.0.0:0" +
+                           off_loopback.substr(off_loopback.find("127.0.0.1:0") + 11);
+  r = run_ldvrig("serve " + args, dir_);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("chmod 600"));
+  chmod(token_file.c_str(), 0600);
+  ServedStation station(dir_, args);
+  ASSERT_GT(station.port, 0) << slurp(dir_ / "bg-err.txt");
+  const std::string host = "station7.factory.example:" + std::to_string(station.port);  // any name: the token guards
+  httplib::Client c = station.client();
+  httplib::Result g = c.Get("/api/station", {{"Host", host}});
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->status, 401);
+  EXPECT_THAT(g->get_header_value("WWW-Authenticate"), HasSubstr("Bearer"));
+  g = c.Get("/api/runs", {{"Host", host}, {"Authorization", "Bearer 0123456789abcdef0123456789abcdeX"}});
+  EXPECT_EQ(g->status, 401);
+  EXPECT_THAT(body_of(g)["error"].get<std::string>(), HasSubstr("not this station's"));
+  g = c.Get("/api/events", {{"Host", host}});
+  EXPECT_EQ(g->status, 401);
+  g = c.Get("/api/runs", {{"Host", host}, {"Authorization", "Bearer 0123456789abcdef0123456789abcdef"}});
+  EXPECT_EQ(g->status, 200) << g->body;
+  g = c.Get("/api/runs", {{"Host", host}, {"Cookie", "theme=dark; ldvrig_token=0123456789abcdef0123456789abcdef"}});
+  EXPECT_EQ(g->status, 200) << g->body;
+  g = c.Get("/", {{"Host", host}});  // the page itself, which asks for the token
+  EXPECT_EQ(g->status, 200);
+  EXPECT_THAT(g->body, HasSubstr("This station needs its token"));
+  // With the token, a POST still needs its own Origin.
+  httplib::Result p = c.Post("/api/runs", {{"Host", host}, {"Authorization", "Bearer 0123456789abcdef0123456789abcdef"}}, "{}", "application/json");
+  EXPECT_EQ(p->status, 403);
+  p = c.Post("/api/runs", {{"Host", host}, {"Origin", "http://" + host}, {"Authorization", "Bearer 0123456789abcdef0123456789abcdef"}},
+             R"({"procedure": "fat"})", "application/json");
+  EXPECT_EQ(p->status, 400) << p->body;  // past the token and the Origin: the body is judged
+  EXPECT_EQ(station.stop(), 3);
+}
+
+TEST_F(StationApi, PathsUnderRunsCannotLeaveTheRunsFolder) {
+  const auto runs = dir_ / "runs";
+  std::filesystem::create_directories(runs / "fat-A-1");
+  std::ofstream(runs / "fat-A-1" / "ok.txt") << "inside";
+  std::ofstream(dir_ / "secret.txt") << "SECRET";
+  std::filesystem::create_symlink(dir_ / "secret.txt", runs / "fat-A-1" / "link.txt");
+  std::filesystem::create_directories(dir_ / "outside");
+  std::ofstream(dir_ / "outside" / "secret.txt") << "SECRET";
+  std::filesystem::create_directory_symlink(dir_ / "outside", runs / "fat-B-1");
+  ServedStation station(dir_, sim_args());
+  ASSERT_GT(station.port, 0) << slurp(dir_ / "bg-err.txt");
+  const httplib::Result ok = station.get("/runs/fat-A-1/ok.txt");
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200);
+  EXPECT_EQ(ok->body, "inside");
+  for (const std::string path : {"/runs/fat-A-1/../../secret.txt", "/runs/fat-A-1/..%2F..%2Fsecret.txt", "/runs/fat-A-1/%2e%2e/%2e%2e/secret.txt",
+                                  "/runs/..%2Fsecret.txt/x", "/runs/%2e%2e/secret.txt", "/runs/fat-A-1/link.txt", "/runs/fat-B-1/secret.txt",
+                                  "/runs/fat-A-1/", "/runs/fat-A-1/.", "/runs/fat-A-1//ok.txt", "/runs/fat-A-1/ok.txt%00.html",
+                                  "/runs/fat-A-1/..\\..\\secret.txt", "/api/runs/..%2F..%2Fsecret.txt"}) {
+    const httplib::Result r = station.get(path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_NE(r->status, 200) << path;
+    EXPECT_THAT(r->body, ::testing::Not(HasSubstr("SECRET"))) << path;
+  }
+  EXPECT_EQ(station.stop(), 3);
+}
+
+TEST_F(StationApi, AbortEndsTheRunAbortedWithTheBenchAtRestAndSigtermAbortsTheNextThenExits3) {
+  ServedStation station(dir_, sim_args());
+  ASSERT_GT(station.port, 0) << slurp(dir_ / "bg-err.txt");
+  auto followed = std::async(std::launch::async, [&] { return follow_events(station.port, "run_ended"); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string id = body_of(station.post("/api/runs", start_body()))["id"];
+  ASSERT_FALSE(id.empty());
+  ASSERT_TRUE(eventually(
+      [&] {
+        const nlohmann::json r = body_of(station.get("/api/runs/" + id));
+        return r.contains("phases") && r["phases"].size() >= 4;  // into speed linearity: the belt moves
+      },
+      std::chrono::seconds(120)));
+  const httplib::Result aborted = station.post("/api/runs/" + id + "/abort", "{}");
+  ASSERT_TRUE(aborted);
+  EXPECT_EQ(aborted->status, 202) << aborted->body;
+  const std::vector<StreamEvent> events = followed.get();
+  ASSERT_EQ(events.back().type, "run_ended");
+  EXPECT_EQ(events.back().data["outcome"], "ABORTED");
+  EXPECT_THAT(events.back().data["why"].get<std::string>(), HasSubstr("aborted from the station"));
+  EXPECT_LT(std::abs(events.back().data["bench_at_end"]["belt_mps"].get<double>()), 0.005);
+  const nlohmann::json record = body_of(station.get("/api/runs/" + id));
+  EXPECT_EQ(record["outcome"], "ABORTED");
+  EXPECT_EQ(record["bench_at_end"]["tilt_velocity_rad_s"], 0.0);
+  EXPECT_EQ(station.post("/api/runs/" + id + "/abort", "{}")->status, 409);  // no longer in progress
+  EXPECT_EQ(body_of(station.get("/api/runs?limit=1"))[0]["outcome"], "ABORTED");
+
+  // The abort was for that run only: the next one runs, until SIGTERM ends it as ABORTED and the server with exit 3.
+  const std::string next = body_of(station.post("/api/runs", start_body()))["id"];
+  ASSERT_FALSE(next.empty());
+  ASSERT_TRUE(eventually(
+      [&] {
+        const nlohmann::json r = body_of(station.get("/api/runs/" + next));
+        return r.contains("phases") && r["phases"].size() >= 3;
+      },
+      std::chrono::seconds(120)));
+  EXPECT_EQ(station.stop(), 3) << slurp(dir_ / "bg-err.txt");
+  const nlohmann::json last = json_at(dir_ / "runs" / next / "record.json");
+  EXPECT_EQ(last["outcome"], "ABORTED");
+  EXPECT_THAT(last["ended_because"].get<std::string>(), HasSubstr("SIGTERM"));
+  EXPECT_LT(std::abs(last["bench_at_end"]["belt_mps"].get<double>()), 0.005);
+  EXPECT_THAT(slurp(dir_ / "bg-out.txt"), HasSubstr("stopped by SIGTERM"));
+}
+
+TEST_F(StationApi, FiftyClientsFollowTheEventStreamAtOnceAndOnesThatLeaveMidRunDoNotStopIt) {
+  ServedStation station(dir_, sim_args());
+  ASSERT_GT(station.port, 0) << slurp(dir_ / "bg-err.txt");
+  std::vector<std::future<std::vector<StreamEvent>>> clients;
+  for (int i = 0; i < 50; ++i)  // ten leave after a few events, mid-run
+    clients.push_back(std::async(std::launch::async, [&, i] { return follow_events(station.port, "run_ended", i < 10 ? 8 : 100000); }));
+  ASSERT_TRUE(eventually([&] { return body_of(station.get("/api/station")).value("event_clients", 0) == 50; }, std::chrono::seconds(60)));
+  const std::uint64_t first_seq = 1;  // run_started: the server's first event
+  const std::string id = body_of(station.post("/api/runs", start_body()))["id"];
+  ASSERT_FALSE(id.empty());
+  std::set<std::vector<std::uint64_t>> sequences;  // what those that stayed saw after run_started
+  for (int i = 0; i < 50; ++i) {
+    const std::vector<StreamEvent> events = clients[static_cast<std::size_t>(i)].get();
+    if (i < 10) {
+      EXPECT_EQ(events.size(), 8u);
+      continue;
+    }
+    ASSERT_FALSE(events.empty());
+    ASSERT_EQ(events.back().type, "run_ended") << "client " << i;
+    EXPECT_EQ(events.back().data["outcome"], "PASS");
+    std::vector<std::uint64_t> seqs;  // every event from the run's start, as numbered by the server
+    for (const StreamEvent& e : events)
+      if (e.type != "state" && e.data["seq"].get<std::uint64_t>() >= first_seq) seqs.push_back(e.data["seq"]);
+    EXPECT_EQ(seqs.front(), first_seq) << "client " << i;
+    sequences.insert(seqs);
+  }
+  EXPECT_EQ(sequences.size(), 1u);  // forty clients, one story
+  for (const auto& seqs : sequences) EXPECT_EQ(seqs.size(), seqs.back()) << "from 1 to " << seqs.back() << ", none missing";
+  EXPECT_EQ(body_of(station.get("/api/runs/" + id))["outcome"], "PASS");
+  EXPECT_EQ(station.stop(), 3);
+}
+
+}  // namespace
+}  // namespace ldvrig::test
