@@ -130,7 +130,8 @@ void StationServer::serve_until(const std::function<bool()>& should_stop) {
   while (!should_stop()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   if (busy_) request_abort("the station server was stopped");
   if (worker_.joinable()) worker_.join();  // the run ends ABORTED with the bench at rest
-  board_.close();
+  board_.close();  // each event stream ends with its last chunk (a browser would see a cut stream as an error)
+  for (int i = 0; i < 60 && event_clients_ > 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   http_->stop();
   listener.join();
 }
@@ -204,7 +205,7 @@ StationServer::Answer StationServer::abort_run(const std::string& id, const std:
   object_body(body, {});
   const std::lock_guard<std::mutex> lock(start_mutex_);
   if (busy_ && id == current_id_) {
-    request_abort("aborted from the station (POST /api/runs/" + id + "/abort)");
+    request_abort("aborted from the station (Abort)");
     return {202, {{"id", id}, {"aborting", true}}};
   }
   const nlohmann::json last = board_.run();
@@ -282,6 +283,11 @@ void StationServer::routes() {
     send_json(res, a.status, a.body);
   });
   s.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
+    if (board_.closed()) {  // stopping: a whole (empty) stream, so the page reconnects without an error
+      res.set_header("Connection", "close");
+      res.set_content("retry: 1000\n\n", "text/event-stream");
+      return;
+    }
     if (++event_clients_ > options_.max_event_clients) {
       --event_clients_;
       send_json(res, 503, error_json("too many clients on the event stream (at most " + std::to_string(options_.max_event_clients) + ")"));
