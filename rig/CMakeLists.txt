@@ -3,8 +3,8 @@
 # use, and cmake/layers.cmake makes the build refuse anything else):
 #
 #   files  <-  registers  <-  bench  <-  procedures  ->  records
-#     ^                                      |
-#     +---------------  nav_files  <---------+
+#     ^                                      |   ^
+#     +---------------  nav_files  <---------+   +--  station (the server of ldvrig serve)
 #
 # The bench knows no procedure and no record; the records know no Modbus; the procedures use both.
 add_subdirectory(files)

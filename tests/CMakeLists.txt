@@ -72,7 +72,8 @@ gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(station_tests station/station_api_test.cpp station/station_parts_test.cpp)
 target_link_libraries(station_tests PRIVATE ldvrig_station PkgConfig::HTTPLIB GTest::gmock GTest::gtest_main)
-target_compile_definitions(station_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans")
+target_compile_definitions(station_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans"
+  LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
 add_dependencies(station_tests ldvrig)
 gtest_discover_tests(station_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # The station page in headless Chromium, as an operator uses it (tests/browser/station_page_test.py).

@@ -12,6 +12,7 @@
 #include "ldvrig/firmware_iface/ldv_device.hpp"
 #include "ldvrig/rig/bench/interrupt.hpp"
 #include "ldvrig/rig/files/json_file.hpp"
+#include "ldvrig/rig/procedures/procedure_needs.hpp"
 #include "ldvrig/rig/records/database_name.hpp"
 #include "ldvrig/rig/records/run_summary_json.hpp"
 #include "ldvrig/rig/station/station_server.hpp"
@@ -67,8 +68,11 @@ class StationSide {
         db_(station_database(a.db, station_.results_db, station_, default_results_db().string())),
         shared_(station_database(a.shared_db, station_.results_shared, station_, "")) {
     open_store_for_writing(db_);  // made or migrated now: a database that cannot be used is said at start, not at the first run
-    for (const auto& file : {a.fat_plan, a.checkout_plan}) rig::BenchPlan::load(file);
-    rig::TestLimits::load(a.limits);
+    // The plans and the limits against each other and the station now, not at the first scan.
+    const rig::TestLimits limits = rig::TestLimits::load(a.limits);
+    const rig::BenchPlan fat = rig::BenchPlan::load(a.fat_plan), checkout = rig::BenchPlan::load(a.checkout_plan);
+    rig::check_before_moving(rig::ProcedureNeeds::fat(fat), fat, limits, station_);
+    rig::check_before_moving(rig::ProcedureNeeds::checkout(), checkout, limits, station_);
   }
 
   const std::string& db() const { return db_; }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <fstream>
 #include <future>
 #include <set>
 
@@ -39,6 +40,27 @@ class StationApi : public ::testing::Test {
 };
 
 nlohmann::json body_of(const httplib::Result& r) { return r ? nlohmann::json::parse(r->body, nullptr, false) : nlohmann::json(); }
+
+// The rows of the table in docs/station-ui.md whose header row begins with `header`, as cells.
+std::vector<std::vector<std::string>> doc_table(const std::string& header) {
+  std::ifstream in(std::string(LDVRIG_DOCS_DIR) + "/station-ui.md");
+  std::vector<std::vector<std::string>> rows;
+  bool inside = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(header, 0) == 0) {
+      inside = true;
+      continue;
+    }
+    if (!inside) continue;
+    if (line.rfind("|", 0) != 0) break;
+    if (line.rfind("|---", 0) == 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream parts(line.substr(1));
+    for (std::string cell; std::getline(parts, cell, '|');) cells.push_back(cell.substr(cell.find_first_not_of(' '), cell.find_last_not_of(' ') - cell.find_first_not_of(' ') + 1));
+    rows.push_back(cells);
+  }
+  return rows;
+}
 
 // Types in the order they came, each phase once.
 std::vector<std::string> types_of(const std::vector<StreamEvent>& events) {
@@ -134,6 +156,31 @@ TEST_F(StationApi, AFatAndThenACheckoutStartedOverTheApiRunToPassAndEveryEndpoin
   EXPECT_EQ(s["check"]["usable"], true) << s.dump();
   ASSERT_EQ(s["ldvs"].size(), 1u) << s.dump();
   EXPECT_EQ(s["ldvs"][0]["serial"], "LDV-SIM-0001");
+
+  // The documentation's tables, held against the server: every route answers as the table says, and
+  // the event stream's types are the table's.
+  const auto routes = doc_table("| method | path |");
+  ASSERT_EQ(routes.size(), 8u);
+  for (const auto& row : routes) {
+    std::string path = row[1];
+    for (const auto& [word, value] : std::vector<std::pair<std::string, std::string>>{{"RUN", id}, {"FILE", "report.html"}})
+      if (const std::size_t at = path.find(word); at != std::string::npos) path.replace(at, word.size(), value);
+    if (path == "/api/events") {  // a stream: its first event is the state
+      const std::vector<StreamEvent> first = follow_events(station.port, "state", 1);
+      ASSERT_EQ(first.size(), 1u);
+      EXPECT_EQ(first[0].type, "state");
+      continue;
+    }
+    const httplib::Result r = row[0] == "GET" ? station.get(path) : station.post(path, "{}");
+    ASSERT_TRUE(r) << path;
+    const int expected = row[0] == "GET" ? 200 : path == "/api/runs" ? 400 : 409;  // POSTs: a body without a serial; a run that has ended
+    EXPECT_EQ(r->status, expected) << row[0] << " " << path << " -> " << r->body.substr(0, 200);
+    EXPECT_THAT(row[3], HasSubstr(std::to_string(expected))) << path;
+  }
+  std::set<std::string> documented, streamed;
+  for (const auto& row : doc_table("| event | when |")) documented.insert(row[0]);
+  for (const StreamEvent& e : events) streamed.insert(e.type);
+  EXPECT_EQ(streamed, documented);
 
   // A checkout that names no calibration takes the serial's newest passing FAT's.
   auto checkout_events = std::async(std::launch::async, [&] { return follow_events(station.port, "run_ended"); });
