@@ -7,6 +7,7 @@
 #include <set>
 
 #include "commands.hpp"
+#include "ldvrig/rig/procedures/test_run.hpp"
 #include "ldvrig/rig/records/run_summary_json.hpp"
 #include "ldvrig/rig/files/whole_file.hpp"
 #include "ldvrig/rig/records/database_name.hpp"
@@ -109,8 +110,7 @@ nlohmann::json stats_json(const rig::FleetStats& s) {
   for (const rig::FailedRun& f : s.failures) {
     nlohmann::json failed = nlohmann::json::array();
     for (const rig::Measurement& m : f.failed)
-      failed.push_back({{"name", m.name}, {"value", optional_json(m.value)}, {"unit", m.unit}, {"low", optional_json(m.low)},
-                        {"high", optional_json(m.high)}, {"outcome", to_string(m.outcome)}});
+      failed.push_back(rig::measurement_json(m));
     j["failed_runs"].push_back({{"run", f.run.info.id}, {"dut_serial", f.run.info.dut_serial}, {"station_id", f.run.info.station_id},
                                 {"started", f.run.info.started}, {"outcome", f.run.outcome}, {"failed", failed}, {"why", f.why}});
   }
@@ -200,10 +200,7 @@ void add_results_command(CLI::App& app, const GlobalOptions& global) {
     nlohmann::json j = rig::run_summary_json(*run);
     for (const rig::PhaseRecord& p : store->phases(sa->run_id)) {
       nlohmann::json ms = nlohmann::json::array();
-      for (const rig::Measurement& m : p.measurements)
-        ms.push_back({{"name", m.name}, {"value", m.value ? nlohmann::json(*m.value) : nlohmann::json(nullptr)}, {"unit", m.unit},
-                      {"low", m.low ? nlohmann::json(*m.low) : nlohmann::json(nullptr)},
-                      {"high", m.high ? nlohmann::json(*m.high) : nlohmann::json(nullptr)}, {"outcome", to_string(m.outcome)}});
+      for (const rig::Measurement& m : p.measurements) ms.push_back(rig::measurement_json(m));
       j["phases"].push_back({{"name", p.name}, {"outcome", to_string(p.outcome)}, {"error", p.error}, {"measurements", ms}});
     }
     if (sa->json) {

@@ -61,7 +61,7 @@ void add_station_command(CLI::App& app, const GlobalOptions&) {
       fmt::print("{}\n", failed.empty() ? "verdict: the station is usable" : fmt::format("verdict: NOT usable: {}", fmt::join(failed, ", ")));
     }
     std::fflush(stdout);
-    if (!failed.empty()) throw ProcedureOutcome(2);
+    if (!failed.empty()) throw ProcedureOutcome{2};
   });
 }
 
