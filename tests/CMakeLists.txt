@@ -60,11 +60,11 @@ gtest_discover_tests(postgres_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 
   ENVIRONMENT "LDVRIG_TEST_PGHOST=${LDVRIG_TEST_PGHOST}")
 
 add_executable(cli_tests rig/cli_test.cpp rig/procedure_test.cpp rig/bad_inputs_test.cpp
-  rig/full_disk_test.cpp rig/fleet_report_page_test.cpp)
-target_link_libraries(cli_tests PRIVATE ldvrig_procedures ldvrig_fixtures GTest::gmock GTest::gtest_main)
+  rig/full_disk_test.cpp rig/fleet_report_page_test.cpp rig/drive_format_doc_test.cpp)
+target_link_libraries(cli_tests PRIVATE ldvrig_procedures ldvrig_nav_files ldvrig_fixtures GTest::gmock GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans"
   LDVRIG_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" LDVRIG_MAKE_FLEET="$<TARGET_FILE:make_fleet>"
-  LDVRIG_PAGE_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/browser/page_check.py")
+  LDVRIG_PAGE_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/browser/page_check.py" LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
 add_dependencies(cli_tests ldvrig make_fleet)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "ldvrig/rig/files/json_file.hpp"
+#include "ldvrig/rig/files/json_known_keys.hpp"
 
 namespace ldvrig::rig {
 
@@ -32,6 +35,37 @@ nav::Vec3 vector3_in(const nlohmann::json& j, const char* key, double max, const
 }
 
 nlohmann::json vec_json(const nav::Vec3& v, double scale) { return {v.x() * scale, v.y() * scale, v.z() * scale}; }
+
+// The keys of drive.json (docs/drive-format.md): what simulated_drive_json writes; a real drive's
+// logger writes a subset. What only people read is open below its section ("generator.*").
+const std::vector<std::string> kDriveJsonKeys{
+    "format", "format_version", "generator.*", "static_s",
+    "rates_hz.imu", "rates_hz.ldv", "rates_hz.gnss", "rates_hz.truth",
+    "ldv.theta_d_deg", "ldv.wavelength_m", "ldv.convention",
+    "truth.ldv.phi_mz_deg", "truth.ldv.dtheta1_deg", "truth.ldv.dtheta2_deg", "truth.ldv.scale", "truth.ldv.lever_arm_m",
+    "truth.ldv.delay_s", "truth.ldv.noise_mps", "truth.ldv.dropout_fraction",
+    "truth.imu.gyro_bias_deg_h", "truth.imu.accel_bias_ug", "truth.imu.arw_deg_rth", "truth.imu.vrw_ug_rthz",
+    "truth.gnss.sigma_horizontal_m", "truth.gnss.sigma_up_m", "truth.gnss.outages", "truth.gnss.outlier_fraction",
+    "truth.gnss.outlier_m",
+    "truth.route.duration_s", "truth.route.distance_m", "truth.route.max_displacement_m", "truth.route.speed_scale",
+    "truth.route.initial_yaw_deg", "truth.route.start.lat_deg", "truth.route.start.lon_deg", "truth.route.start.h_m"};
+
+// The keys of calib.json: what `ldvrig calibrate` and the FAT's calibration_file phase write.
+const std::vector<std::string> kCalibJsonKeys{
+    "phi_mz_deg", "dtheta1_deg", "dtheta2_deg", "scale", "lever_arm_m", "delay_s",
+    // calibrate
+    "sigma_phi_mz_deg", "sigma_dtheta1_deg", "sigma_dtheta2_deg", "sigma_scale", "sigma_lever_arm_m", "sigma_delay_s",
+    "estimator", "forward_filter.*", "gyro_bias_deg_h", "sigma_gyro_bias_deg_h", "accel_bias_ug", "sigma_accel_bias_ug",
+    "updates", "rejected_fixes", "ldv_rows_skipped", "ldv_rows_rejected", "restarts", "outage_restarts", "maneuvers.*",
+    "options.*", "warnings", "calibrated", "software.*", "drive", "navigation.*", "convergence_csv",
+    // the FAT
+    "dtheta1_sigma_deg", "dtheta2_sigma_deg", "scale_sigma", "phi_mz_note", "provenance.*"};
+
+nlohmann::json read_calibration_json(const std::filesystem::path& path) {
+  nlohmann::json j = read_json_object(path);
+  refuse_unknown_json_keys(j, kCalibJsonKeys, path);
+  return j;
+}
 }  // namespace
 
 nlohmann::json calibration_json(const nav::LdvErrors& e) {
@@ -84,6 +118,7 @@ DriveInfo read_drive_info(const std::filesystem::path& dir) {
     throw InputError(fmt::format("{}: format_version {:g}, and this ldvrig reads version {}: convert the drive or use the ldvrig that "
                                  "wrote it",
                                  file.string(), version, kDriveFormatVersion));
+  refuse_unknown_json_keys(j, kDriveJsonKeys, file);
   info.static_s = number_in(j, "static_s", info.static_s, 1.0, 86400.0, file, " s");
   // Open at both ends: at 0 or 90 deg the probes see no forward speed, and the model divides by it.
   info.theta_d = number_in(j, "ldv.theta_d_deg", info.theta_d / kDeg, 1.0, 89.0, file, " deg") * kDeg;
@@ -101,7 +136,7 @@ DriveInfo read_drive_info(const std::filesystem::path& dir) {
 }
 
 nav::LdvInstallation read_calibration(const std::filesystem::path& path, double theta_d) {
-  const nlohmann::json j = read_json_object(path);
+  const nlohmann::json j = read_calibration_json(path);
   nav::LdvInstallation ldv;
   ldv.theta_d = theta_d;
   nav::LdvErrors& e = ldv.errors;
@@ -114,12 +149,15 @@ nav::LdvInstallation read_calibration(const std::filesystem::path& path, double 
   return ldv;
 }
 
+const std::vector<std::string>& drive_json_keys() { return kDriveJsonKeys; }
+const std::vector<std::string>& calib_json_keys() { return kCalibJsonKeys; }
+
 nlohmann::json imu_biases_json(const nav::ImuBiases& b) {
   return {{"gyro_bias_deg_h", vec_json(b.gyro, 3600.0 / kDeg)}, {"accel_bias_ug", vec_json(b.accel, 1.0 / kUg)}};
 }
 
 nav::ImuBiases read_imu_biases(const std::filesystem::path& path) {
-  const nlohmann::json j = read_json_object(path);
+  const nlohmann::json j = read_calibration_json(path);
   const char* why = "x, y, z in b; `ldvrig calibrate` writes it";
   nav::ImuBiases b;
   b.gyro = vector3_in(j, "gyro_bias_deg_h", kMaxGyroBiasDegH, path, "deg/h", why) * (kDeg / 3600.0);

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -23,7 +24,7 @@ struct DriveInfo {
   std::optional<nav::LdvErrors> truth_ldv;  // simulated drives only
 };
 
-// Reads drive.json if the folder has one; a drive without it gets the defaults above.
+// Reads the folder's drive.json (required); keys it does not give take the defaults above.
 DriveInfo read_drive_info(const std::filesystem::path& drive_dir);
 
 // calib.json: phi_mz_deg, dtheta1_deg, dtheta2_deg; optionally scale, lever_arm_m, delay_s.
@@ -32,5 +33,10 @@ nlohmann::json calibration_json(const nav::LdvErrors& e);
 // calib.json's IMU biases as the calibration estimated them: gyro_bias_deg_h, accel_bias_ug.
 nav::ImuBiases read_imu_biases(const std::filesystem::path& path);
 nlohmann::json imu_biases_json(const nav::ImuBiases& biases);  // the same keys
+
+// The keys each file may hold, as paths ("truth.ldv.scale"; "generator.*" is open below it); any
+// other is refused naming it. docs/drive-format.md lists the same, and a test holds the two together.
+const std::vector<std::string>& drive_json_keys();
+const std::vector<std::string>& calib_json_keys();
 
 }  // namespace ldvrig::rig
