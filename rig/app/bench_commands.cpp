@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "finite_checks.hpp"
 #include "bench_args.hpp"
 #include "ldvrig/rig/bench/bench_session.hpp"
 
@@ -110,7 +111,7 @@ void add_stage_command(CLI::App& app, const GlobalOptions&) {
   move->add_option("--speed-deg-s", ma->speed_deg_s, "Profile speed")->capture_default_str();
   move->add_option("--accel-deg-s2", ma->accel_deg_s2, "Profile acceleration")->capture_default_str();
   move->add_option("--tolerance-deg", ma->tolerance_deg, "Settled when both encoders stay this close (default: the station's settle_tolerance_deg)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinitePositive);
   move->callback([ma] {
     const std::pair<rig::StageAxis, double> goals[] = {{rig::StageAxis::kTilt, ma->tilt_deg * kDeg},
                                                        {rig::StageAxis::kRotation, ma->rot_deg * kDeg}};
@@ -143,8 +144,8 @@ void add_stage_command(CLI::App& app, const GlobalOptions&) {
   add_bench_options(jog, *ja);
   jog->add_option("--axis", ja->axis, "tilt or rotation")->required()->check(CLI::IsMember({"tilt", "rotation"}));
   jog->add_option("--deg", ja->deg, "Relative angle, deg (signed)")->required()->check(CLI::Range(-5.0, 5.0));
-  jog->add_option("--speed-deg-s", ja->speed_deg_s, "Profile speed")->capture_default_str()->check(CLI::PositiveNumber);
-  jog->add_option("--accel-deg-s2", ja->accel_deg_s2, "Profile acceleration")->capture_default_str()->check(CLI::PositiveNumber);
+  jog->add_option("--speed-deg-s", ja->speed_deg_s, "Profile speed")->capture_default_str()->check(kFinitePositive);
+  jog->add_option("--accel-deg-s2", ja->accel_deg_s2, "Profile acceleration")->capture_default_str()->check(kFinitePositive);
   jog->callback([ja] {
     const rig::StageAxis axis = ja->axis == "tilt" ? rig::StageAxis::kTilt : rig::StageAxis::kRotation;
     with_bench(*ja, rig::SessionMode::kControl, [&](rig::BenchSession& s, bool simulated) {

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "finite_checks.hpp"
 #include "ldvrig/nav/ldv_calibration.hpp"
 #include "ldvrig/rig/files/json_file.hpp"
 #include "ldvrig/rig/files/whole_file.hpp"
@@ -199,9 +200,9 @@ void add_calibrate_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--scale,!--no-scale", a->filter.estimate_scale, "Estimate a common LDV scale factor")->capture_default_str();
   cmd->add_flag("--lever-arm,!--no-lever-arm", a->filter.estimate_lever_arm, "Estimate the IMU-to-LDV lever arm")->capture_default_str();
   cmd->add_flag("--delay,!--no-delay", a->filter.estimate_delay, "Estimate the LDV output delay")->capture_default_str();
-  cmd->add_option("--gate-sigma", a->filter.gate_sigma, "Innovation gate, as a normal sigma turned into a chi-square quantile")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--warn-phi-mz-deg", a->warn_phi_mz_deg, "Warn that phi_mz is not calibrated above this sigma")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--warn-dtheta-deg", a->warn_dtheta_deg, "Warn that dtheta1 or dtheta2 is not calibrated above this sigma")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--gate-sigma", a->filter.gate_sigma, "Innovation gate, as a normal sigma turned into a chi-square quantile")->capture_default_str()->check(kFinitePositive);
+  cmd->add_option("--warn-phi-mz-deg", a->warn_phi_mz_deg, "Warn that phi_mz is not calibrated above this sigma")->capture_default_str()->check(kFinitePositive);
+  cmd->add_option("--warn-dtheta-deg", a->warn_dtheta_deg, "Warn that dtheta1 or dtheta2 is not calibrated above this sigma")->capture_default_str()->check(kFinitePositive);
   cmd->callback([a, &global] { calibrate(*a, global); });
 }
 

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "finite_checks.hpp"
 #include "ldvrig/firmware_iface/ldv_device.hpp"
 #include "ldvrig/fixtures/emulated_ldv.hpp"
 #include "ldvrig/rig/procedures/ldv_capture.hpp"
@@ -107,7 +108,7 @@ void add_ldv_command(CLI::App& app, const GlobalOptions& global) {
                  "the LDV's max_rate_hz is refused before anything is sent. A capture that ends early (unplug, timeout,\n"
                  "another protocol) keeps what it got and exits 2.");
   add_ldv_options(capture, *ca);
-  capture->add_option("--seconds", request->seconds, "Duration")->required()->check(CLI::PositiveNumber);
+  capture->add_option("--seconds", request->seconds, "Duration")->required()->check(kFinitePositive);
   capture->add_option("--rate-hz", request->rate_hz, "Output rate of the LDV")->required()->check(CLI::Range(1, 50000));
   capture->add_option("--out", request->out, "Output file (CSV)")->required();
   capture->add_option("--sim-unplug-after-s", ca->unplug_after_s, "--sim: unplug the emulated LDV this long into the capture");

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "finite_checks.hpp"
 #include "ldvrig/nav/dead_reckoning.hpp"
 #include "ldvrig/nav/pure_ins.hpp"
 #include "ldvrig/rig/nav_files/drive_metadata.hpp"
@@ -109,7 +110,7 @@ void add_drive_options(CLI::App* cmd, std::filesystem::path& drive, std::filesys
                        std::optional<double>& static_s, const std::string& out_help) {
   cmd->add_option("drive", drive, "Drive folder")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--out", out, out_help)->capture_default_str();
-  cmd->add_option("--static-s", static_s, "Alignment period (default: drive.json's static_s, else 780)")->check(CLI::PositiveNumber);
+  cmd->add_option("--static-s", static_s, "Alignment period (default: drive.json's static_s, else 780)")->check(kFinitePositive);
 }
 
 void add_ins_command(CLI::App& app, const GlobalOptions& global) {

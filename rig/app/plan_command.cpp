@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "finite_checks.hpp"
 #include "ldvrig/rig/procedures/bench_plan_file.hpp"
 
 namespace ldvrig::app {
@@ -26,7 +27,7 @@ void add_plan_command(CLI::App& app, const GlobalOptions&) {
       "plan", "Plan bench poses that reach --target-sigma-deg (Cramer-Rao) for dtheta1 and dtheta2 in the least bench\n"
               "time, given the stage's and the belt's dynamics; writes a plan file for ldvrig checkout --plan. With\n"
               "--evaluate PLAN: the bench time and Cramer-Rao bound of an existing plan.");
-  cmd->add_option("--target-sigma-deg", a->target_deg, "Target 1-sigma of dtheta1 and dtheta2")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--target-sigma-deg", a->target_deg, "Target 1-sigma of dtheta1 and dtheta2")->capture_default_str()->check(kFinitePositive);
   cmd->add_option("--max-tilt-deg", a->max_tilt_deg, "Largest tilt to use")->capture_default_str();
   cmd->add_option("--max-rot-deg", a->max_rot_deg, "Largest rotation to use")->capture_default_str();
   cmd->add_option("--max-speed-mps", a->max_speed_mps, "Largest belt speed to use")->capture_default_str();

@@ -4,8 +4,10 @@
 #include <fmt/format.h>
 
 #include <cstdlib>
+#include <optional>
 
 #include "commands.hpp"
+#include "finite_checks.hpp"
 #include "ldvrig/base/data_dir.hpp"
 #include "procedure_runner.hpp"
 #include "progress_bar.hpp"
@@ -45,7 +47,7 @@ void add_procedure_options(CLI::App* cmd, ProcedureArgs& a) {
                                               "it has ended (default: the station's [results] shared); the run is kept locally\n"
                                               "whether or not that succeeds");
   cmd->add_option("--operator", a.operator_name, "Who runs the test, for the record")->capture_default_str();
-  cmd->add_option("--time-limit-s", a.time_limit_s, "End the run as TIMEOUT past this long")->check(CLI::PositiveNumber);
+  cmd->add_option("--time-limit-s", a.time_limit_s, "End the run as TIMEOUT past this long")->check(kFinitePositive);
   cmd->add_flag("--allow-expired-station", a.allow_expired_station,
                 "Run although a certificate of the station's instruments ([[certificates]]) has expired; the record and the\n"
                 "report say so in red");
@@ -54,13 +56,15 @@ void add_procedure_options(CLI::App* cmd, ProcedureArgs& a) {
                                                 "(as for sim-bench; fixtures/sim-bench/example.toml)")->check(CLI::ExistingFile);
 }
 
-void print_summary(const rig::ProcedureResult& r, const std::string& verdict) {
+// meaning: what the verdict says in words (the checkout's GO or NO-GO), right below it.
+void print_summary(const rig::ProcedureResult& r, const std::string& verdict, const std::string& meaning) {
   fmt::print("\n{:<30} {:>12} {:<6} {:>10} {:>10}  {}\n", "measurement", "value", "unit", "low", "high", "outcome");
   const auto limit = [](const std::optional<double>& v) { return v ? fmt::format("{:.6g}", *v) : std::string("-"); };
   for (const rig::Measurement& m : r.measurements)
     fmt::print("{:<30} {:>12} {:<6} {:>10} {:>10}  {}\n", m.name, m.value ? fmt::format("{:.6g}", *m.value) : "-", m.unit,
                limit(m.low), limit(m.high), to_string(m.outcome));
   fmt::print("\n{}: {}{}\n", verdict, to_string(r.outcome), r.why.empty() ? "" : " (" + r.why + ")");
+  if (!meaning.empty()) fmt::print("{}\n", meaning);
   fmt::print("record:   {}\nreport:   {}\n", r.record.string(), r.report.string());
   if (!r.calibration.empty()) fmt::print("calib:    {}\n", r.calibration.string());
 }
@@ -87,13 +91,18 @@ void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const st
   in.time_limit_s = a.time_limit_s;
   in.allow_expired_station = a.allow_expired_station;
   const std::string shared = station_database(a.shared_db, station.results_shared, station, "");
-  rig::ProgressBar bar(verdict_label + " " + a.serial.value_or(""), !global.quiet);
-  in.progress = [&](double f, const std::string& doing) { bar.update(f, doing); };
+  // The bar is named after the LDV found, which --serial may leave to the bus.
+  std::optional<rig::ProgressBar> bar;
+  in.ldv_opened = [&](const std::string& ldv_serial) { bar.emplace(verdict_label + " " + ldv_serial, !global.quiet); };
+  in.progress = [&](double f, const std::string& doing) {
+    if (bar) bar->update(f, doing);
+  };
   const rig::ProcedureResult r = run_procedure_on(station, in);
-  bar.finish();
-  print_summary(r, verdict_label);
-  if (kind == "checkout")
-    fmt::print("{}\n", r.outcome == rig::TestOutcome::kPass ? "GO: the stored calibration holds" : "NO-GO: do not drive with this calibration");
+  if (bar) bar->finish();
+  const bool checkout = kind == "checkout";
+  const bool pass = r.outcome == rig::TestOutcome::kPass;
+  print_summary(r, verdict_label,
+                !checkout ? "" : pass ? "GO: the stored calibration holds" : "NO-GO: do not drive with this calibration");
   fmt::print("database: {} (run {})\n", shown_database(in.db), r.run_id);
   std::fflush(stdout);
   if (!shared.empty()) sync_after_run(in.db, shared);

@@ -22,6 +22,7 @@ rig::ProcedureResult run_procedure_on(const rig::StationConfig& station, const P
   const std::unique_ptr<rig::ResultStore> store = open_store_for_writing(in.db);
   fw::UsbContext usb;
   fw::LdvDevice ldv(usb, in.serial);
+  in.ldv_opened(ldv.identity().serial);
   rig::BenchSession session(station);
   rig::ProcedureSetup setup{session, ldv, plan, limits, *store, in.out, in.operator_name, in.command_line, in.time_limit_s,
                             in.allow_expired_station, in.progress, in.run_id, in.events};

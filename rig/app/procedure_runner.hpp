@@ -23,6 +23,7 @@ struct ProcedureInputs {
   bool allow_expired_station = false;
   std::string run_id;  // as announced (the station server); empty: a new one
   rig::RunEventSink events;
+  std::function<void(const std::string& ldv_serial)> ldv_opened = [](const std::string&) {};  // before the run begins
   std::function<void(double fraction, const std::string& doing)> progress = [](double, const std::string&) {};
 };
 

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "commands.hpp"
+#include "finite_checks.hpp"
 #include "ldvrig/base/data_dir.hpp"
 #include "ldvrig/firmware_iface/ldv_device.hpp"
 #include "ldvrig/rig/bench/interrupt.hpp"
@@ -196,7 +197,7 @@ void add_serve_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--fat-plan", a->fat_plan, "The FAT's bench plan (TOML)")->check(CLI::ExistingFile)->capture_default_str();
   cmd->add_option("--checkout-plan", a->checkout_plan, "The checkout's bench plan (TOML)")->check(CLI::ExistingFile)->capture_default_str();
   cmd->add_option("--limits", a->limits, "Limits file (TOML)")->check(CLI::ExistingFile)->capture_default_str();
-  cmd->add_option("--time-limit-s", a->time_limit_s, "End a run as TIMEOUT past this long")->check(CLI::PositiveNumber);
+  cmd->add_option("--time-limit-s", a->time_limit_s, "End a run as TIMEOUT past this long")->check(kFinitePositive);
   cmd->add_flag("--allow-expired-station", a->allow_expired_station,
                 "Run although a certificate of the station's instruments has expired (the record and the report say so)");
   add_simulated_dut_options(cmd, a->dut);

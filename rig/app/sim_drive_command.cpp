@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "finite_checks.hpp"
 #include "ldvrig/nav/drive_simulator.hpp"
 #include "ldvrig/rig/files/json_file.hpp"
 #include "ldvrig/rig/nav_files/drive_metadata.hpp"
@@ -116,8 +117,8 @@ void add_sim_drive_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--lon-deg", o->lon_deg, "Start longitude")->group(g);
   cmd->add_option("--height-m", o->height_m, "Start height above the ellipsoid")->group(g);
   cmd->add_option("--yaw-deg", o->yaw_deg, "Initial heading, counter-clockwise from North")->group(g);
-  cmd->add_option("--static-s", o->static_s, "Standing time at the start (alignment)")->group(g)->check(CLI::PositiveNumber);
-  cmd->add_option("--speed-scale", o->speed_scale, "Multiplies every driving speed")->group(g)->check(CLI::PositiveNumber);
+  cmd->add_option("--static-s", o->static_s, "Standing time at the start (alignment)")->group(g)->check(kFinitePositive);
+  cmd->add_option("--speed-scale", o->speed_scale, "Multiplies every driving speed")->group(g)->check(kFinitePositive);
   cmd->add_option("--bounce-m", o->bounce_m, "Body bounce amplitude (road roughness)")->group(g);
   cmd->add_option("--pitch-osc-deg", o->pitch_osc_deg, "Body pitch oscillation amplitude")->group(g);
   cmd->add_option("--load-change-deg", o->load_change_deg, "Body pitch step when the load changes at the far end")->group(g);
@@ -126,25 +127,25 @@ void add_sim_drive_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--ldv-dtheta1-deg", o->dtheta1_deg, "Probe 1 inclination error (default -1.21587)")->group(g);
   cmd->add_option("--ldv-dtheta2-deg", o->dtheta2_deg, "Probe 2 inclination error (default 0.01007)")->group(g);
   cmd->add_option("--ldv-scale", o->ldv_scale, "Common scale error (0.001 = +0.1 %)")->group(g);
-  cmd->add_option("--ldv-noise-mps", o->ldv_noise, "White noise per probe and sample (default 0.003)")->group(g)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--ldv-noise-mps", o->ldv_noise, "White noise per probe and sample (default 0.003)")->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--ldv-dropout-fraction", o->ldv_dropout, "Share of invalid samples, in bursts")->group(g)->check(CLI::Range(0.0, 0.99));
   cmd->add_option("--ldv-lever-arm-m", o->lever_arm, "LDV position relative to the IMU in b: X,Y,Z")->group(g)->expected(3)->delimiter(',');
-  cmd->add_option("--ldv-delay-s", o->ldv_delay, "Output delay: each sample reports the velocity of this long ago")->group(g)->check(CLI::NonNegativeNumber);
-  cmd->add_option("--ldv-rate-hz", o->ldv_rate, "LDV output rate (divides the IMU rate)")->group(g)->check(CLI::PositiveNumber);
+  cmd->add_option("--ldv-delay-s", o->ldv_delay, "Output delay: each sample reports the velocity of this long ago")->group(g)->check(kFiniteNonNegative);
+  cmd->add_option("--ldv-rate-hz", o->ldv_rate, "LDV output rate (divides the IMU rate)")->group(g)->check(kFinitePositive);
   g = "IMU";
-  cmd->add_option("--imu-hz", o->imu_hz, "IMU rate (default 100)")->group(g)->check(CLI::PositiveNumber);
-  cmd->add_option("--gyro-bias-deg-h", o->gyro_bias, "Gyro bias per axis, sign drawn per axis (default 0.003)")->group(g)->check(CLI::NonNegativeNumber);
-  cmd->add_option("--accel-bias-ug", o->accel_bias, "Accelerometer bias per axis (default 50)")->group(g)->check(CLI::NonNegativeNumber);
-  cmd->add_option("--arw-deg-rth", o->arw, "Angle random walk (default 0.0005)")->group(g)->check(CLI::NonNegativeNumber);
-  cmd->add_option("--vrw-ug-rthz", o->vrw, "Velocity random walk (default 10)")->group(g)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--imu-hz", o->imu_hz, "IMU rate (default 100)")->group(g)->check(kFinitePositive);
+  cmd->add_option("--gyro-bias-deg-h", o->gyro_bias, "Gyro bias per axis, sign drawn per axis (default 0.003)")->group(g)->check(kFiniteNonNegative);
+  cmd->add_option("--accel-bias-ug", o->accel_bias, "Accelerometer bias per axis (default 50)")->group(g)->check(kFiniteNonNegative);
+  cmd->add_option("--arw-deg-rth", o->arw, "Angle random walk (default 0.0005)")->group(g)->check(kFiniteNonNegative);
+  cmd->add_option("--vrw-ug-rthz", o->vrw, "Velocity random walk (default 10)")->group(g)->check(kFiniteNonNegative);
   g = "DGPS";
-  cmd->add_option("--gnss-rate-hz", o->gnss_rate, "Fix rate (default 10)")->group(g)->check(CLI::PositiveNumber);
-  cmd->add_option("--gnss-sigma-h-m", o->gnss_sigma_h, "Horizontal noise per axis (default 0.1)")->group(g)->check(CLI::NonNegativeNumber);
-  cmd->add_option("--gnss-sigma-u-m", o->gnss_sigma_u, "Height noise (default 0.02)")->group(g)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--gnss-rate-hz", o->gnss_rate, "Fix rate (default 10)")->group(g)->check(kFinitePositive);
+  cmd->add_option("--gnss-sigma-h-m", o->gnss_sigma_h, "Horizontal noise per axis (default 0.1)")->group(g)->check(kFiniteNonNegative);
+  cmd->add_option("--gnss-sigma-u-m", o->gnss_sigma_u, "Height noise (default 0.02)")->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--gnss-outage", o->outages, "An outage START_S:DURATION_S; repeatable")->group(g);
   cmd->add_option("--gnss-outlier-fraction", o->outlier_fraction, "Share of fixes thrown off")->group(g)->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--gnss-outlier-m", o->outlier_m, "How far an outlier is thrown (default 20)")->group(g);
-  cmd->add_option("--truth-hz", o->truth_hz, "truth.csv rate (default 10)")->group(g)->check(CLI::PositiveNumber);
+  cmd->add_option("--truth-hz", o->truth_hz, "truth.csv rate (default 10)")->group(g)->check(kFinitePositive);
   cmd->callback([o, &global] {
     const nav::ScenarioConfig c = config_from(*o);
     const nlohmann::json j = run_sim_drive(c, o->out, global);

@@ -520,6 +520,21 @@ TEST_F(BadInputs, MessagesNameTheThingAtFault) {
   r = run_ldvrig("ins -q " + scratch().string() + " --static-s 0", scratch());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--static-s"));
+  // An infinite number where a positive one is asked for: no limit is not a limit. Refused before
+  // anything opens (no record folder, no database).
+  const std::string out = " --out " + at("inf").string();
+  for (const std::string& command : {"fat --sim" + out, "checkout --sim --calib " + (kJsonSeeds / "calib.json").string() + out,
+                                     "serve --sim --listen 127.0.0.1:0 --runs-dir " + at("inf").string()}) {
+    SCOPED_TRACE(command);
+    r = run_ldvrig(command + " -q --time-limit-s inf --db " + at("inf.db").string(), scratch());
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("--time-limit-s: Value inf is not a finite number above 0"));
+    EXPECT_FALSE(fs::exists(at("inf")));
+    EXPECT_FALSE(fs::exists(at("inf.db")));
+  }
+  r = run_ldvrig("ins -q " + scratch().string() + " --static-s inf", scratch());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--static-s: Value inf is not a finite number above 0"));
 }
 
 // RFC 4180: a field with a comma, a quote, CR or LF is quoted, its quotes doubled.

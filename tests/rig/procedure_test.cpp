@@ -109,11 +109,12 @@ TEST_F(Procedures, AGoodDutPassesAndItsRecordDatabaseReportAndCheckoutsHold) {
     SCOPED_TRACE("checkouts");
     ASSERT_EQ(fat.exit_code, 0);
     const std::string calib = " --calib " + (fat_dir / "calib.json").string() + " --db " + db().string();
-    Result go = run_ldvrig("-q checkout --sim --sim-dut-dtheta1-deg 0.35 --sim-dut-dtheta2-deg -0.22 --sim-dut-scale 0.0015 --out " +
+    Result go = run_ldvrig("checkout --sim --sim-dut-dtheta1-deg 0.35 --sim-dut-dtheta2-deg -0.22 --sim-dut-scale 0.0015 --out " +
                                (scratch_.path() / "go").string() + calib,
                            scratch_.path());
     EXPECT_EQ(go.exit_code, 0) << go.out << go.err;
-    EXPECT_THAT(go.out, HasSubstr("GO: the stored calibration holds"));
+    EXPECT_THAT(go.out, HasSubstr("CHECKOUT: PASS\nGO: the stored calibration holds\n"));  // the verdict in words below it
+    EXPECT_THAT(go.err, HasSubstr("CHECKOUT LDV-SIM-0001"));  // the progress bar names the LDV found, without --serial
     // The same DUT on a bench of a drive per axis (two Oriental AZ drivers): the same verdict, and the
     // record names both drives.
     const std::string per_axis = (std::filesystem::path(LDVRIG_FIXTURE_MAPS_DIR) / ".." / "sim-bench" / "per-axis.toml").string();

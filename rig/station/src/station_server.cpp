@@ -106,9 +106,11 @@ StationServer::StationServer(StationServerOptions options, StationBackend backen
   routes();
 }
 
-StationServer::~StationServer() {
-  if (busy_) request_abort("the station server is stopping");
-  if (worker_.joinable()) worker_.join();
+StationServer::~StationServer() { end_run_in_progress("the station server is stopping"); }
+
+void StationServer::end_run_in_progress(const std::string& why) {
+  if (busy_) request_abort(why);
+  if (worker_.joinable()) worker_.join();  // the run ends ABORTED with the bench at rest
 }
 
 int StationServer::bind() {
@@ -128,8 +130,7 @@ void StationServer::serve_until(const std::function<bool()>& should_stop) {
   if (!policy_) throw std::logic_error("StationServer::serve_until before bind");
   std::thread listener([this] { http_->listen_after_bind(); });
   while (!should_stop()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  if (busy_) request_abort("the station server was stopped");
-  if (worker_.joinable()) worker_.join();  // the run ends ABORTED with the bench at rest
+  end_run_in_progress("the station server was stopped");
   board_.close();  // each event stream ends with its last chunk (a browser would see a cut stream as an error)
   for (int i = 0; i < 60 && event_clients_ > 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   http_->stop();

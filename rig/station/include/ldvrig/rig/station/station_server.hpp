@@ -76,6 +76,7 @@ class StationServer {
   };
   Answer start_run(const std::string& body);
   Answer abort_run(const std::string& id, const std::string& body);
+  void end_run_in_progress(const std::string& why);  // aborts a run in progress and waits for its end
   std::optional<std::filesystem::path> calibration_for(const RunRequest& r);
   void run_worker(RunRequest request, std::optional<std::filesystem::path> calib, std::string id);
 
