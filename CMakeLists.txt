@@ -24,6 +24,9 @@ if(LDVRIG_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The asan preset (CMakePresets.json) compiles with -g1 (line tables: a sanitizer's report still
+# gives file and line) rather than -g, which took a fifth of its build time; tests/CMakeLists.txt
+# compiles the tests' own code at -O1 there.
 if(LDVRIG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

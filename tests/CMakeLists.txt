@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Under the sanitizers the tests' own code (GoogleTest's macros, mostly) is compiled at -O1, which
+# halves its compile time; the code under test keeps the preset's -O2.
+if(LDVRIG_SANITIZE)
+  add_compile_options(-O1)
+endif()
+
 add_executable(nav_tests
   nav/alignment_test.cpp
   nav/bench_fit_test.cpp

@@ -2,7 +2,6 @@
 // name exactly the keys that the readers know, so that the doc and the readers cannot drift apart.
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -29,6 +28,12 @@ std::string doc_section(const std::string& heading) {
   return doc.substr(start, end == std::string::npos ? std::string::npos : end - start);
 }
 
+// Every `from` in text replaced by `to` (no std::regex: GCC 12 warns inside it under the sanitizers).
+std::string replaced_all(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  return text;
+}
+
 // The example's key paths, cut where the reader's list opens a section ("generator.*").
 void key_paths(const nlohmann::json& object, const std::string& prefix, const std::set<std::string>& known,
                std::set<std::string>& out) {
@@ -46,8 +51,7 @@ TEST(DriveFormatDoc, TheDriveJsonExampleHoldsExactlyTheKeysTheReaderKnowsAndRead
   ASSERT_NE(open, std::string::npos);
   // The example elides what varies: "{...}" and "[x, y, z]".
   std::string text = section.substr(open + 8, close - open - 8);
-  text = std::regex_replace(text, std::regex(R"(\{\.\.\.\})"), "{}");
-  text = std::regex_replace(text, std::regex(R"(\[x, y, z\])"), "[0, 0, 0]");
+  text = replaced_all(replaced_all(text, "{...}", "{}"), "[x, y, z]", "[0, 0, 0]");
   const nlohmann::json example = nlohmann::json::parse(text);
 
   const std::set<std::string> known(ldvrig::rig::drive_json_keys().begin(), ldvrig::rig::drive_json_keys().end());
@@ -67,11 +71,14 @@ TEST(DriveFormatDoc, TheCalibJsonTableListsExactlyTheKeysTheReaderKnows) {
   const std::string section = doc_section("calib.json");
   std::set<std::string> documented;
   std::istringstream lines(section);
-  const std::regex code("`([^`]+)`");
   for (std::string line; std::getline(lines, line);) {
     if (!line.starts_with("| `")) continue;
     const std::string first = line.substr(1, line.find('|', 1) - 1);
-    for (std::sregex_iterator m(first.begin(), first.end(), code), e; m != e; ++m) documented.insert((*m)[1]);
+    for (std::size_t open = first.find('`'), close = 0; open != std::string::npos; open = first.find('`', close + 1)) {
+      close = first.find('`', open + 1);
+      ASSERT_NE(close, std::string::npos) << "a ` without its pair: " << line;
+      documented.insert(first.substr(open + 1, close - open - 1));
+    }
   }
   const std::set<std::string> known(ldvrig::rig::calib_json_keys().begin(), ldvrig::rig::calib_json_keys().end());
   EXPECT_EQ(documented, known);

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 
@@ -63,6 +64,7 @@ TEST(RtuLateReply, IsNeverReadAsTheAnswerToAnotherRequest) {
       }
     }
   }
+  std::printf("[ late replies ] 6 late among 30 status reads: %d right, %d failed loudly, %d misread\n", right, loud, misreads);
   EXPECT_EQ(misreads, 0);
   EXPECT_GE(right, 24) << loud << " loud failures";  // the late reply costs a retry, not the answer
 }

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -70,6 +71,8 @@ TEST_P(CaptureTime, StrictlyIncreasesOnABusyMachineAndTheDriveReaderTakesTheFile
     last = t;
     ++rows;
   }
+  std::printf("[ capture time ] %u Hz for %.0f s beside a CPU hog: %llu rows, %llu not above the last; drift %.2f ppm (40 emulated)\n",
+              c.rate_hz, c.seconds, static_cast<unsigned long long>(rows), static_cast<unsigned long long>(backward), *r.stream.drift_ppm);
   EXPECT_EQ(rows, r.frames);
   EXPECT_EQ(backward, 0u);
   nav::DriveReader<nav::LdvSample> reader(scratch.dir);
