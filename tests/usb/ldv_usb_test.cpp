@@ -153,9 +153,20 @@ TEST(LdvUsb, TheDeviceClockDriftIsEstimatedOnline) {
 TEST(LdvUsb, CorruptedFramesAreCountedAndSkippedWithoutLosingTheirNeighbours) {
   ldvrig::test::StreamingLdv streaming(1000);
   auto& [bench, ldv, stream] = streaming;
-  collect(stream, 100);
+  // The window starts at the last frame taken before the corruption, so that a gap right after it shows.
+  const std::vector<TimedFrame> before = collect(stream, 100);
+  ASSERT_FALSE(before.empty());
+  std::vector<TimedFrame> frames{before.back()};
   bench.ldv.corrupt_next_frames(3);
-  const std::vector<TimedFrame> frames = collect(stream, 500);
+  // On a busy machine the consumer may lag the device by hundreds of frames: take frames until the
+  // gap is in the window (at most 5 s of them), then 100 more, its neighbours after it.
+  const auto missing_in_window = [&] { return frames.back().frame.sequence - frames.front().frame.sequence + 1 - frames.size(); };
+  for (int batch = 0; batch < 50 && missing_in_window() < 3; ++batch) {
+    const std::vector<TimedFrame> more = collect(stream, 100);
+    frames.insert(frames.end(), more.begin(), more.end());
+  }
+  const std::vector<TimedFrame> after = collect(stream, 100);
+  frames.insert(frames.end(), after.begin(), after.end());
   const StreamStats s = stream.stats();
   EXPECT_EQ(s.decoder.crc_errors, 3u);
   EXPECT_EQ(s.decoder.missing, 3u);
