@@ -1,5 +1,5 @@
-# nav: the mathematics of ldvrig. Knows no device, no thread and no file format beyond its own
-# drive logs; uses Eigen and the standard library only.
+# nav: the mathematics of ldvrig. Knows no device and no file format beyond its own drive logs,
+# which it reads ahead on a thread (read_ahead.hpp); uses Eigen and the standard library only.
 add_library(ldvrig_nav
   src/alignment.cpp
   src/bench_fit.cpp

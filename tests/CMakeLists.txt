@@ -21,6 +21,7 @@ add_executable(nav_tests
   nav/ldv_model_test.cpp
   nav/rotation_test.cpp
   nav/paper_route_test.cpp
+  nav/read_ahead_test.cpp
   nav/scenario_test.cpp
   nav/sensor_models_test.cpp
   nav/simulator_floor_test.cpp

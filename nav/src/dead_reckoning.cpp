@@ -1,6 +1,7 @@
 #include "ldvrig/nav/dead_reckoning.hpp"
 
 #include "ldvrig/nav/insmech.hpp"
+#include "ldvrig/nav/read_ahead.hpp"
 
 namespace ldvrig::nav {
 
@@ -11,15 +12,17 @@ void DeadReckoner::update(const ImuSample& s, const LdvSample* ldv) {
   const double dt = s.t - cur_.t;
   NavState next;
   next.t = s.t;
-  const FrameRates mid = extrapolated_mid_rates(cur_, prev_);
+  const LatitudeTerms& lat = lat_track_.at(cur_.pos.lat);
+  const FrameRates mid = extrapolated_mid_rates(cur_, prev_, lat);
   next.q_b_n = attitude_update(cur_.q_b_n, coned_rotation(prev_sample_, s), mid, dt);
   const Mat3 C = next.q_b_n.toRotationMatrix();
   if (ldv != nullptr && ldv->valid) {
-    const Vec3 accel_b = s.dv / dt + mid.gravity_n.z() * C.row(2).transpose();  // C_n_b g_n; for the delay term only
-    v_b_ = ldv_.velocity_b({ldv->v1, ldv->v2}, s.dtheta / dt, accel_b);
+    const double inv_dt = 1.0 / dt;
+    const Vec3 accel_b = s.dv * inv_dt + mid.gravity_n.z() * C.row(2).transpose();  // C_n_b g_n; for the delay term only
+    v_b_ = ldv_.velocity_b({ldv->v1, ldv->v2}, s.dtheta * inv_dt, accel_b);
   }
   next.v_n = C * v_b_;
-  next.pos = position_update(cur_.pos, cur_.v_n, next.v_n, dt);
+  next.pos = position_update(cur_.pos, lat, cur_.v_n, next.v_n, dt);
   prev_ = cur_;
   cur_ = next;
   prev_sample_ = s;
@@ -55,7 +58,7 @@ class LdvDeadReckoning final : public Navigator {
   }
 
   DeadReckoner dr_;
-  DriveReader<LdvSample> reader_;
+  ReadAhead<LdvSample> reader_;
   DrCounters* counters_;
   LdvSample next_, current_;
   bool has_next_ = false;

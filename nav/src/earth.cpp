@@ -6,19 +6,18 @@ namespace ldvrig::nav {
 
 Radii radii_of_curvature(double lat) { return radii_of_curvature_from_sin(std::sin(lat)); }
 
-double normal_gravity(double lat, double h) { return ellipsoid_at(std::sin(lat), h).gravity; }
+double normal_gravity(double lat, double h) { return ellipsoid_at(latitude_terms(lat), h).gravity; }
 
-EllipsoidAt ellipsoid_at(double sin_lat, double h) {
+EllipsoidAt ellipsoid_at(const LatitudeTerms& lat, double h) {
   constexpr double kGammaEquator = 9.7803253359;
   constexpr double kSomiglianaK = 0.00193185265241;
   constexpr double a = wgs84::kSemiMajor;
   constexpr double f = wgs84::kFlattening;
   constexpr double b = a * (1.0 - f);
   constexpr double m = wgs84::kEarthRate * wgs84::kEarthRate * a * a * b / wgs84::kGM;
-  const double s2 = sin_lat * sin_lat;
-  const double inv_w = 1.0 / std::sqrt(1.0 - wgs84::kEcc2 * s2);
+  const double s2 = lat.sin * lat.sin, inv_w = lat.inv_w;
   const double g0 = kGammaEquator * (1.0 + kSomiglianaK * s2) * inv_w;
-  return {radii_from_inverse_w(inv_w), g0 * (1.0 - 2.0 / a * (1.0 + f + m - 2.0 * f * s2) * h + 3.0 * h * h / (a * a))};
+  return {radii_from_inverse_w(inv_w), g0 * (1.0 - 2.0 / a * (1.0 + f + m - 2.0 * f * s2) * h + h * h * (3.0 / (a * a)))};
 }
 
 Vec3 earth_rate_n(double lat) {

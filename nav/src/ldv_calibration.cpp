@@ -7,6 +7,7 @@
 #include "ldvrig/nav/ins_error_model.hpp"
 #include "ldvrig/nav/ldv_installation.hpp"
 #include "ldvrig/nav/pure_ins.hpp"
+#include "ldvrig/nav/read_ahead.hpp"
 
 namespace ldvrig::nav {
 
@@ -490,7 +491,7 @@ class LdvCalibrationFilter final : public Navigator {
   VerticalReference vertical_;
   const std::vector<GnssFix>& fixes_;
   std::size_t next_fix_ = 0;
-  DriveReader<LdvSample> ldv_reader_;
+  ReadAhead<LdvSample> ldv_reader_;
   LdvSample next_ldv_;
   bool has_ldv_ = false;
   std::shared_ptr<CalibrationResult> result_;

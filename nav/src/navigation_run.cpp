@@ -5,6 +5,7 @@
 
 #include "ldvrig/nav/drive_io.hpp"
 #include "ldvrig/nav/insmech.hpp"
+#include "ldvrig/nav/read_ahead.hpp"
 
 namespace ldvrig::nav {
 
@@ -45,7 +46,7 @@ DriveReferences load_references(const std::filesystem::path& dir) {
 NavRunResult run_navigation(const std::filesystem::path& dir, const NavRunOptions& o, const NavigatorFactory& make,
                             const std::function<void(double)>& progress) {
   const DriveReferences refs = load_references(dir);
-  DriveReader<ImuSample> imu(dir);
+  ReadAhead<ImuSample> imu(dir);
   double prev_t = std::numeric_limits<double>::quiet_NaN();
   // The next sample, with the known biases taken out (the first sample has no interval: as read).
   const auto next = [&](ImuSample& out) {

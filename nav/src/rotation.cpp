@@ -14,11 +14,19 @@ Mat3 skew(const Vec3& v) {
 }
 
 Quat quat_from_rotvec(const Vec3& r) {
-  const double angle = r.norm();
-  // sin(a/2)/a by its series below 1e-5 rad, where the direct quotient loses digits.
-  const double half_sinc = angle < 1e-5 ? 0.5 - angle * angle / 48.0 : std::sin(0.5 * angle) / angle;
-  Quat q(std::cos(0.5 * angle), half_sinc * r.x(), half_sinc * r.y(), half_sinc * r.z());
-  return q;
+  const double a2 = r.squaredNorm();
+  // Below 0.1 rad (a gyro's increment in an epoch, the navigation frame's always) cos(a/2) and
+  // sin(a/2)/a by their series: the next terms are below 1e-19, and there is no square root
+  // nor sine to wait for. Beyond, the direct quotient.
+  if (a2 < 1e-2) {
+    // Multiplied by the reciprocals: a division by a constant stays a division in the code.
+    const double cos_half = 1.0 - a2 * (1.0 / 8) * (1.0 - a2 * (1.0 / 48) * (1.0 - a2 * (1.0 / 120) * (1.0 - a2 * (1.0 / 224))));
+    const double half_sinc = 0.5 * (1.0 - a2 * (1.0 / 24) * (1.0 - a2 * (1.0 / 80) * (1.0 - a2 * (1.0 / 168) * (1.0 - a2 * (1.0 / 288)))));
+    return Quat(cos_half, half_sinc * r.x(), half_sinc * r.y(), half_sinc * r.z());
+  }
+  const double angle = std::sqrt(a2);
+  const double half_sinc = std::sin(0.5 * angle) / angle;
+  return Quat(std::cos(0.5 * angle), half_sinc * r.x(), half_sinc * r.y(), half_sinc * r.z());
 }
 
 Vec3 rotvec_from_quat(const Quat& q_in) {

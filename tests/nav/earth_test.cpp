@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 
 using namespace ldvrig::nav;
@@ -42,4 +44,31 @@ TEST(Earth, EnuOffsetInvertsDisplace) {
   const Geodetic p{28.2 * kDeg, 112.9 * kDeg, 50.0};
   const Vec3 d(123.4, -56.7, 8.9);
   EXPECT_LT((enu_offset(p, displace(p, d)) - d).norm(), 1e-9);
+}
+
+TEST(Earth, ShiftedLatitudeTermsAreTheDirectOnesToTheLastBits) {
+  for (double lat_deg : {-89.0, -45.0, 0.0, 28.2, 60.0, 89.9}) {
+    const double lat = lat_deg * kDeg;
+    const LatitudeTerms t = latitude_terms(lat);
+    for (double d : {0.0, 1e-12, -3e-9, 5e-7, -2e-5, 9.9e-5, 1e-4, -0.3}) {
+      const LatitudeTerms s = shifted(t, lat, d), direct = latitude_terms(lat + d);
+      EXPECT_NEAR(s.sin, direct.sin, 4e-16) << lat_deg << " " << d;
+      EXPECT_NEAR(s.cos, direct.cos, 4e-16) << lat_deg << " " << d;
+      EXPECT_NEAR(s.inv_w, direct.inv_w, 4e-16) << lat_deg << " " << d;
+    }
+  }
+}
+
+TEST(Earth, ALatitudeTrackStaysOnTheDirectTermsOverAWholeDrive) {
+  // A million epochs at 30 m/s northwards (5e-8 rad an epoch), then a jump (a closed-loop correction).
+  LatitudeTrack track;
+  double lat = 28.2 * kDeg, worst = 0.0;
+  for (int k = 0; k < 1'000'000; ++k, lat += 4.7e-8) {
+    const LatitudeTerms& t = track.at(lat);
+    const LatitudeTerms direct = latitude_terms(lat);
+    worst = std::max({worst, std::abs(t.sin - direct.sin), std::abs(t.cos - direct.cos), std::abs(t.inv_w - direct.inv_w)});
+  }
+  EXPECT_LT(worst, 1e-14);
+  const LatitudeTerms jumped = track.at(-0.5);
+  EXPECT_NEAR(jumped.sin, std::sin(-0.5), 1e-16);
 }

@@ -32,6 +32,16 @@ TEST(Rotation, RotationVectorRoundTripsIncludingTinyAngles) {
   }
 }
 
+TEST(Rotation, TheSeriesOfSmallRotationsIsTheDirectFormulaToTheLastBits) {
+  // quat_from_rotvec takes cos(a/2) and sin(a/2)/a by their series below 0.1 rad.
+  for (double angle : {0.0, 1e-9, 1e-5, 1e-3, 0.02, 0.0999, 0.1, 0.2}) {
+    const Vec3 axis = Vec3(-0.2, 0.9, 0.4).normalized();
+    const Quat q = quat_from_rotvec(axis * angle);
+    EXPECT_NEAR(q.w(), std::cos(0.5 * angle), 2e-16) << angle;
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(q.vec()[i], std::sin(0.5 * angle) * axis[i], 2e-16) << angle;
+  }
+}
+
 TEST(Rotation, SkewIsCrossProduct) {
   const Vec3 a(1, 2, 3), b(-4, 0.5, 2);
   EXPECT_TRUE((skew(a) * b).isApprox(a.cross(b)));

@@ -24,6 +24,7 @@ class DeadReckoner {
   NavState cur_, prev_;
   ImuSample prev_sample_;
   Vec3 v_b_ = Vec3::Zero();
+  LatitudeTrack lat_track_;
 };
 
 struct DrCounters {

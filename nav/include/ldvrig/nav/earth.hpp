@@ -32,14 +32,56 @@ Radii radii_of_curvature(double lat);
 // Somigliana's normal gravity on the ellipsoid with the second-order free-air correction.
 double normal_gravity(double lat, double h);
 
-// The same two from the sine of the latitude, for the mechanization's hot path, which has it
-// already: one sine and cosine of the latitude serve every term of an epoch, and one square
-// root and one division both radii and gravity.
+// What the mechanization needs of a latitude: its sine and cosine, and 1/w = 1/sqrt(1 - e^2
+// sin^2), which gives both radii and gravity. An epoch needs them at its start, at mid-interval
+// and at its end, which lie microradians apart: one sincos, one square root and one division
+// give all three, the others by series (shifted).
+struct LatitudeTerms {
+  double sin = 0.0;
+  double cos = 1.0;
+  double inv_w = 1.0;
+};
+inline LatitudeTerms latitude_terms(double lat) {
+  const double s = std::sin(lat);
+  return {s, std::cos(lat), 1.0 / std::sqrt(1.0 - wgs84::kEcc2 * (s * s))};
+}
+// The terms of lat + d from t, those of lat. Below 1e-4 rad cos d = 1 - d^2/2 and sin d = d - d^3/6
+// are exact in double (the next terms are below 5e-18), and so is 1/w from the series of
+// (1 + x)^(-1/2) to x^2, x being w^2's relative change (at most 1.4e-6 here); beyond, directly.
+inline LatitudeTerms shifted(const LatitudeTerms& t, double lat, double d) {
+  if (std::abs(d) >= 1e-4) return latitude_terms(lat + d);
+  // cos d - 1 kept apart from the 1: rounded against 1 it would lose the same bits every epoch.
+  const double cos_d_minus_1 = -0.5 * d * d, sin_d = d - d * d * d * (1.0 / 6);
+  const double s = t.sin + (t.sin * cos_d_minus_1 + t.cos * sin_d);
+  const double x = -wgs84::kEcc2 * (s - t.sin) * (s + t.sin) * t.inv_w * t.inv_w;
+  return {s, t.cos + (t.cos * cos_d_minus_1 - t.sin * sin_d), t.inv_w + t.inv_w * (-0.5 * x + 0.375 * x * x)};
+}
+
+// The terms of a vehicle's latitude, epoch after epoch: each from the last by shifted() (no
+// sine, no square root on the path from one epoch's position to the next's), and afresh every
+// kFresh epochs, so that the series' roundings (1e-16 each) never add up to more than 1e-14.
+class LatitudeTrack {
+ public:
+  static constexpr unsigned kFresh = 128;
+  const LatitudeTerms& at(double lat) {
+    terms_ = (++since_fresh_ < kFresh) ? shifted(terms_, lat_, lat - lat_) : latitude_terms(lat);
+    if (since_fresh_ >= kFresh) since_fresh_ = 0;
+    lat_ = lat;
+    return terms_;
+  }
+
+ private:
+  double lat_ = 0.0;
+  LatitudeTerms terms_ = latitude_terms(0.0);
+  unsigned since_fresh_ = kFresh - 1;  // the first call computes afresh
+};
+
+// Both radii and gravity at a latitude and height, for the mechanization's hot path.
 struct EllipsoidAt {
   Radii radii;
   double gravity = 0.0;
 };
-EllipsoidAt ellipsoid_at(double sin_lat, double h);
+EllipsoidAt ellipsoid_at(const LatitudeTerms& lat, double h);
 
 // Both radii from 1 / sqrt(1 - e^2 sin^2 L), which gravity shares.
 inline Radii radii_from_inverse_w(double inv_w) {

@@ -19,11 +19,16 @@ struct FrameRates {
   Vec3 gravity_n;
   Vec3 v_n;
 };
+// lat: the terms of p.lat.
+FrameRates frame_rates(const Geodetic& p, const LatitudeTerms& lat, const Vec3& v_n);
 FrameRates frame_rates(const Geodetic& p, const Vec3& v_n);
 
-// Mid-interval position and velocity extrapolated from the last two epochs (1.5 a - 0.5 b).
+// Mid-interval position and velocity extrapolated from the last two epochs (1.5 a - 0.5 b);
+// last_lat: the terms of last's latitude, which an epoch computes once.
+FrameRates extrapolated_mid_rates(const NavState& last, const NavState& before_last, const LatitudeTerms& last_lat);
 FrameRates extrapolated_mid_rates(const NavState& last, const NavState& before_last);
-// Mid-interval position and velocity interpolated between two epochs.
+// Mid-interval position and velocity interpolated between two epochs; a_lat as above, for a.
+FrameRates interpolated_mid_rates(const NavState& a, const NavState& b, const LatitudeTerms& a_lat);
 FrameRates interpolated_mid_rates(const NavState& a, const NavState& b);
 
 // Body rotation vector over the interval with the two-sample coning correction.
@@ -35,6 +40,8 @@ Vec3 sculled_velocity(const ImuSample& prev, const ImuSample& cur);
 // over the interval), plus gravity and Coriolis over dt.
 Vec3 velocity_update(const NavState& last, const FrameRates& mid, const Vec3& dv_b, double dt);
 // Trapezoidal position update from the velocities at both ends of the interval.
+// p_lat: the terms of p.lat.
+Geodetic position_update(const Geodetic& p, const LatitudeTerms& p_lat, const Vec3& v_prev, const Vec3& v_cur, double dt);
 Geodetic position_update(const Geodetic& p, const Vec3& v_prev, const Vec3& v_cur, double dt);
 // q_k = q(n(k-1) -> n(k)) * q_{k-1} * q(b(k) -> b(k-1)).
 Quat attitude_update(const Quat& q_b_n, const Vec3& body_rotation, const FrameRates& mid, double dt);
@@ -60,6 +67,7 @@ class Strapdown {
   NavState cur_;
   NavState prev_;
   ImuSample prev_sample_;
+  LatitudeTrack lat_track_;
 };
 
 }  // namespace ldvrig::nav
