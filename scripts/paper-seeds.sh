@@ -2,17 +2,27 @@
 # The paper's table over many seeds: `ldvrig paper` on each seed (1 to 10 unless seeds are given),
 # then one row per figure with every seed, their range, and the paper's value beside it: inside or
 # outside our range, or for Fig. 7 (which the route's geometry fixes) how far our mean is from it. Needs a release build (scripts/main.sh makes one).
-# Usage: scripts/paper-seeds.sh [--scenario paper|long] [SEED...]
+# --arw-deg-rth gives the gyros' angle random walk (the paper does not; scripts/paper-arw.sh).
+# Usage: scripts/paper-seeds.sh [--scenario paper|long] [--arw-deg-rth X] [SEED...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scenario=paper
-if [[ "${1:-}" == "--scenario" ]]; then scenario="$2"; shift 2; fi
+arw=()
+out_suffix=""
+while [[ "${1:-}" == --* ]]; do
+  case "$1" in
+    --scenario) scenario="$2" ;;
+    --arw-deg-rth) arw=(--arw-deg-rth "$2"); out_suffix="-arw$2" ;;
+    *) echo "paper-seeds.sh: unknown option $1 (--scenario, --arw-deg-rth)" >&2; exit 2 ;;
+  esac
+  shift 2
+done
 seeds=("$@")
 [[ ${#seeds[@]} -gt 0 ]] || seeds=(1 2 3 4 5 6 7 8 9 10)
-out="out/paper-seeds-$scenario"
+out="out/paper-seeds-$scenario$out_suffix"
 mkdir -p "$out"
 for seed in "${seeds[@]}"; do
-  ./build/release/rig/ldvrig -q paper --scenario "$scenario" --seed "$seed" --out "$out/seed$seed" > "$out-seed$seed.log" 2>&1 \
+  ./build/release/rig/ldvrig -q paper --scenario "$scenario" "${arw[@]}" --seed "$seed" --out "$out/seed$seed" > "$out-seed$seed.log" 2>&1 \
     || { cat "$out-seed$seed.log"; exit 1; }
 done
 python3 - "$out" "${seeds[@]}" <<'PY'

@@ -119,6 +119,7 @@ class LdvCalibrationFilter final : public Navigator {
     while (has_ldv_ && next_ldv_.t < a.state.t - 1e-6);
     assumed_.theta_d = o.theta_d;
     if (o.fixed_ldv) assumed_ = *o.fixed_ldv;
+    installed_ = InstalledLdv(assumed_);
     init_covariance(a);
     track_.anchor = a.state.pos;
     track_.h_step = Rows3::Zero(3, layout_.n);
@@ -144,7 +145,7 @@ class LdvCalibrationFilter final : public Navigator {
     if (cov_elapsed_ >= o_.covariance_interval_s - 1e-9) propagate_covariance();
 
     // Kinematic acceleration from the accelerometers (Coriolis, 1e-3 m/s^2, left out).
-    accumulate_ldv(s, dt, st.q_b_n * s.dv / dt + Vec3(0.0, 0.0, -normal_gravity(st.pos.lat, st.pos.h)));
+    accumulate_ldv(s, dt, st.q_b_n * s.dv / dt + Vec3(0.0, 0.0, -ellipsoid_at(lat_track_.at(st.pos.lat), st.pos.h).gravity));
     while (next_fix_ < fixes_.size() && fixes_[next_fix_].t <= st.t + 0.5 * dt) {
       const GnssFix& fix = fixes_[next_fix_++];
       if (fix.t >= last_update_t_ + o_.update_interval_s - 0.5 * dt) dgps_update(fix);
@@ -249,15 +250,18 @@ class LdvCalibrationFilter final : public Navigator {
     const Mat12 Fdt = F * dt;
     const Mat12 Phi_ins = Mat12::Identity() + Fdt + 0.5 * Fdt * Fdt;
     const int t = layout_.track;
-    // Phi P Phi' by its blocks: only the INS rows and the track's rows of Phi differ from I.
+    // Phi P Phi' by its blocks: only the INS rows that move (attitude, velocity, position: the
+    // biases are constants, their rows of Phi are I's) and the track's rows differ from I.
     // Lazy (coefficient-wise) products: at these sizes Eigen's blocked GEMM spends more time
     // packing its operands than multiplying them.
-    MatX A = P_;
-    A.topRows<kCount>() = Phi_ins.lazyProduct(P_.topRows<kCount>());
-    A.middleRows(t, 3) += track_.h_step.lazyProduct(P_);
-    P_ = A;
-    P_.leftCols<kCount>() = A.leftCols<kCount>().lazyProduct(Phi_ins.transpose());
-    P_.middleCols(t, 3) += A.lazyProduct(track_.h_step.transpose());
+    constexpr int kMoving = kGyroBias;
+    const auto phi_moving = Phi_ins.topRows<kMoving>();
+    scratch_ = P_;
+    scratch_.topRows<kMoving>() = phi_moving.lazyProduct(P_.topRows<kCount>());
+    scratch_.middleRows(t, 3) += track_.h_step.lazyProduct(P_);
+    P_ = scratch_;
+    P_.leftCols<kMoving>() = scratch_.leftCols<kCount>().lazyProduct(phi_moving.transpose());
+    P_.middleCols(t, 3) += scratch_.lazyProduct(track_.h_step.transpose());
     if (o_.smoother) {
       MatX Phi = MatX::Identity(layout_.n, layout_.n);
       Phi.topLeftCorner<kCount, kCount>() = Phi_ins;
@@ -290,7 +294,7 @@ class LdvCalibrationFilter final : public Navigator {
         track_.hold(x.t);
         continue;
       }
-      const LdvVelocity lv = ldv_velocity_with_jacobian(assumed_, {x.v1, x.v2}, ins_.state().q_b_n.toRotationMatrix(), s.dtheta / dt, accel_n);
+      const LdvVelocity lv = installed_.velocity_with_jacobian({x.v1, x.v2}, ins_.state().q_b_n.toRotationMatrix(), s.dtheta / dt, accel_n);
       const LdvVelocityJacobian& j = lv.jacobian;
       Rows3 h = Rows3::Zero(3, layout_.n);
       h.block<3, 3>(0, kAttitude) = j.attitude;
@@ -457,6 +461,7 @@ class LdvCalibrationFilter final : public Navigator {
     if (layout_.scale >= 0) assumed_.errors.scale += x(layout_.scale);
     if (layout_.lever_arm >= 0) assumed_.lever_arm_b += x.segment<3>(layout_.lever_arm);
     if (layout_.delay >= 0) assumed_.delay_s += x(layout_.delay);
+    installed_ = InstalledLdv(assumed_);
     track_.moved -= x.segment<3>(layout_.track);
   }
 
@@ -498,7 +503,10 @@ class LdvCalibrationFilter final : public Navigator {
   ImuSample prev_sample_;
 
   Vec3 gyro_bias_, accel_bias_;
+  MatX scratch_;  // propagate_covariance's Phi P, kept to spare an allocation every 0.1 s
   LdvInstallation assumed_;
+  InstalledLdv installed_{assumed_};  // assumed_'s constant terms, made anew when an update moves it
+  LatitudeTrack lat_track_;
   NavState output_;  // with report_track: the INS state at the track's position
   MatX P_;
 

@@ -50,22 +50,12 @@ LdvVelocity InstalledLdv::velocity_with_jacobian(const ProbeSpeeds& speeds, cons
   j.attitude = skew(out.v_n);
   j.phi_mz = C_m_n * f.v_m.cross(Vec3::UnitZ());
   Eigen::Matrix<double, 3, 2> ct = Eigen::Matrix<double, 3, 2>::Zero();
-  ct.bottomRows<2>() = c_theta(f.v_yz, ldv_.theta_d + ldv_.errors.dtheta1, ldv_.theta_d + ldv_.errors.dtheta2);
+  ct.bottomRows<2>() = model_.c_theta(f.v_yz);
   j.dtheta = C_m_n * ct;
   j.scale = C_m_n * f.v_m;
   j.lever_arm = C_b_n * beam_plane_b_ * skew(rate_b);
   j.delay = -(C_b_n * body_velocity_rate_b(v_b, rate_b, accel_b));
   return out;
-}
-
-Vec3 ldv_velocity_n(const LdvInstallation& ldv, const ProbeSpeeds& speeds, const Mat3& C_b_n, const Vec3& rate_b,
-                    const Vec3& accel_n) {
-  return InstalledLdv(ldv).velocity_n(speeds, C_b_n, rate_b, accel_n);
-}
-
-LdvVelocity ldv_velocity_with_jacobian(const LdvInstallation& ldv, const ProbeSpeeds& speeds, const Mat3& C_b_n,
-                                       const Vec3& rate_b, const Vec3& accel_n) {
-  return InstalledLdv(ldv).velocity_with_jacobian(speeds, C_b_n, rate_b, accel_n);
 }
 
 }  // namespace ldvrig::nav

@@ -43,13 +43,20 @@ Eigen::Matrix2d c_theta(const Vec2& v, double theta_d) {
   return j;
 }
 
-Eigen::Matrix2d c_theta(const Vec2& v, double theta1, double theta2) {
-  const double c1 = std::cos(theta1), s1 = std::sin(theta1), c2 = std::cos(theta2), s2 = std::sin(theta2);
+namespace {
+Eigen::Matrix2d c_theta_of(const Vec2& v, double c1, double s1, double c2, double s2) {
   Eigen::Matrix2d a;
   a << c1, s1, c2, -s2;
   const Eigen::Vector2d dv_dtheta(-v.x() * s1 + v.y() * c1, -v.x() * s2 - v.y() * c2);
   return a.inverse() * dv_dtheta.asDiagonal();
 }
+}  // namespace
+
+Eigen::Matrix2d c_theta(const Vec2& v, double theta1, double theta2) {
+  return c_theta_of(v, std::cos(theta1), std::sin(theta1), std::cos(theta2), std::sin(theta2));
+}
+
+Eigen::Matrix2d LdvModel::c_theta(const Vec2& v) const { return c_theta_of(v, c1_, s1_, c2_, s2_); }
 
 Eigen::Matrix2d paper_c_theta(const Vec2& v, double theta_d) {
   // Probe speeds at the design inclination, as the paper's formula is written in them.

@@ -45,8 +45,9 @@ DriveReferences load_references(const std::filesystem::path& dir) {
 
 NavRunResult run_navigation(const std::filesystem::path& dir, const NavRunOptions& o, const NavigatorFactory& make,
                             const std::function<void(double)>& progress) {
-  const DriveReferences refs = load_references(dir);
+  // The IMU's reading starts first: it goes on while the references are read.
   ReadAhead<ImuSample> imu(dir);
+  const DriveReferences refs = load_references(dir);
   double prev_t = std::numeric_limits<double>::quiet_NaN();
   // The next sample, with the known biases taken out (the first sample has no interval: as read).
   const auto next = [&](ImuSample& out) {

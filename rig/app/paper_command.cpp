@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "finite_checks.hpp"
 #include "ldvrig/rig/nav_files/drive_metadata.hpp"
 #include "ldvrig/rig/files/json_file.hpp"
 
@@ -14,6 +15,7 @@ struct PaperArgs {
   std::string scenario = "paper";
   std::filesystem::path out = "paper-run";
   bool floor = false;
+  std::optional<double> arw_deg_rth;
 };
 
 double num(const nlohmann::json& j, const char* key) { return j.at(key).get<double>(); }
@@ -21,6 +23,7 @@ double num(const nlohmann::json& j, const char* key) { return j.at(key).get<doub
 void run_paper(const PaperArgs& a, const GlobalOptions& global) {
   nav::ScenarioConfig c = nav::scenario_defaults(a.scenario);
   c.seed = a.seed;
+  if (a.arw_deg_rth) c.imu.arw_deg_rth = *a.arw_deg_rth;
   const std::filesystem::path drive = a.out / "drive";
   const nlohmann::json meta = run_sim_drive(c, drive, global);
 
@@ -93,6 +96,10 @@ void add_paper_command(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::IsMember({"paper", "long"}))->capture_default_str();
   cmd->add_option("--out", a->out, "Output folder")->capture_default_str();
   cmd->add_flag("--floor", a->floor, "Also simulate the error-free drive and report the simulator's floor");
+  cmd->add_option("--arw-deg-rth", a->arw_deg_rth,
+                  "The gyros' angle random walk, which the paper does not give (default 0.0005): Fig. 10 depends on it "
+                  "through the alignment's heading (scripts/paper-arw.sh)")
+      ->check(kFiniteNonNegative);
   cmd->callback([a, &global] { run_paper(*a, global); });
 }
 

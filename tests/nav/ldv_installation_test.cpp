@@ -36,7 +36,7 @@ ProbeSpeeds reported(const World& w, const LdvInstallation& truth) {
 // Computed minus true IMU velocity, with attitude error phi.
 Vec3 error_of(const World& w, const LdvInstallation& assumed, const LdvInstallation& truth, const Vec3& phi) {
   const Mat3 C_computed = quat_from_rotvec(-phi).toRotationMatrix() * w.C_b_n;
-  return ldv_velocity_n(assumed, reported(w, truth), C_computed, w.rate_b, w.accel_n) - w.v_imu_n(truth);
+  return InstalledLdv(assumed).velocity_n(reported(w, truth), C_computed, w.rate_b, w.accel_n) - w.v_imu_n(truth);
 }
 }  // namespace
 
@@ -50,7 +50,7 @@ TEST(LdvInstallation, JacobianMatchesFiniteDifferencesOfEveryParameter) {
   const World w;
   const LdvInstallation assumed{{-0.3 * kDeg, 0.5 * kDeg, -0.9 * kDeg, 0.002}, Vec3(0.2, 1.1, -0.4), 0.004};
   const LdvVelocityJacobian j =
-      ldv_velocity_with_jacobian(assumed, reported(w, assumed), w.C_b_n, w.rate_b, w.accel_n).jacobian;
+      InstalledLdv(assumed).velocity_with_jacobian(reported(w, assumed), w.C_b_n, w.rate_b, w.accel_n).jacobian;
   const double h = 1e-6;
   // The Jacobian leaves out how the lever-arm and delay corrections (0.2 and 0.01 m/s here)
   // change with the parameters: second order after calibration, 2 % of each column here.

@@ -60,10 +60,4 @@ class InstalledLdv {
   Mat3 beam_plane_b_;  // projects b-frame vectors onto the Y_m-Z_m plane that the beams see
 };
 
-// InstalledLdv's two, for one sample of an installation that changes from sample to sample.
-Vec3 ldv_velocity_n(const LdvInstallation& ldv, const ProbeSpeeds& speeds, const Mat3& C_b_n, const Vec3& rate_b,
-                    const Vec3& accel_n);
-LdvVelocity ldv_velocity_with_jacobian(const LdvInstallation& ldv, const ProbeSpeeds& speeds, const Mat3& C_b_n,
-                                       const Vec3& rate_b, const Vec3& accel_n);
-
 }  // namespace ldvrig::nav

@@ -61,6 +61,8 @@ class LdvModel {
   // Velocity in b: the exact inverse rotated by phi_mz; v_x^m is taken as zero (the vehicle
   // does not slide sideways under the LDV).
   Vec3 velocity_b(const ProbeSpeeds& s) const;
+  // c_theta(v_yz, theta1(), theta2()) below, with this model's sines and cosines.
+  Eigen::Matrix2d c_theta(const Vec2& v_yz) const;
 
  private:
   LdvErrors errors_;
