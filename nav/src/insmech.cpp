@@ -38,12 +38,12 @@ FrameRates interpolated_mid_rates(const NavState& a, const NavState& b) {
 }
 
 Vec3 coned_rotation(const ImuSample& prev, const ImuSample& cur) {
-  return cur.dtheta + prev.dtheta.cross(cur.dtheta) / 12.0;
+  return cur.dtheta + prev.dtheta.cross(cur.dtheta) * (1.0 / 12);
 }
 
 Vec3 sculled_velocity(const ImuSample& prev, const ImuSample& cur) {
   return cur.dv + 0.5 * cur.dtheta.cross(cur.dv) +
-         (prev.dtheta.cross(cur.dv) + prev.dv.cross(cur.dtheta)) / 12.0;
+         (prev.dtheta.cross(cur.dv) + prev.dv.cross(cur.dtheta)) * (1.0 / 12);
 }
 
 Vec3 velocity_update(const NavState& last, const FrameRates& mid, const Vec3& dv_b, double dt) {

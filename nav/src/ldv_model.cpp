@@ -10,21 +10,19 @@ LdvModel::LdvModel(const LdvErrors& errors, double theta_d)
       c1_(std::cos(theta1())),
       s1_(std::sin(theta1())),
       c2_(std::cos(theta2())),
-      s2_(std::sin(theta2())) {}
+      s2_(std::sin(theta2())) {
+  // [v1; v2] = gain * [c1 s1; c2 -s2] [vy; vz]; determinant -(c1 s2 + c2 s1) = -sin(theta1 + theta2).
+  // Its inverse once, so that a sample costs no division.
+  const double k = 1.0 / ((1.0 + errors_.scale) * -(c1_ * s2_ + c2_ * s1_));
+  inverse_ << -s2_ * k, -s1_ * k, -c2_ * k, c1_ * k;
+}
 
 ProbeSpeeds LdvModel::probe_speeds(const Vec3& v_m) const {
   const double gain = 1.0 + errors_.scale;
   return {gain * (v_m.y() * c1_ + v_m.z() * s1_), gain * (v_m.y() * c2_ - v_m.z() * s2_)};
 }
 
-Vec2 LdvModel::velocity_m(const ProbeSpeeds& s) const {
-  const double c1 = c1_, s1 = s1_, c2 = c2_, s2 = s2_;
-  const double gain = 1.0 + errors_.scale;
-  // [v1; v2] = gain * [c1 s1; c2 -s2] [vy; vz]; determinant -(c1 s2 + c2 s1) = -sin(theta1 + theta2).
-  const double det = -(c1 * s2 + c2 * s1);
-  const double u1 = s.v1 / gain, u2 = s.v2 / gain;
-  return {(-s2 * u1 - s1 * u2) / det, (-c2 * u1 + c1 * u2) / det};
-}
+Vec2 LdvModel::velocity_m(const ProbeSpeeds& s) const { return inverse_ * Vec2(s.v1, s.v2); }
 
 Vec3 LdvModel::velocity_b(const ProbeSpeeds& s) const {
   const Vec2 v = velocity_m(s);

@@ -68,6 +68,7 @@ class LdvModel {
   LdvErrors errors_;
   double theta_d_;
   double c1_, s1_, c2_, s2_;  // cos and sin of theta_1 and theta_2, once: dead reckoning inverts every sample
+  Eigen::Matrix2d inverse_;   // (v1, v2) -> (vy, vz)
 };
 
 // Doppler frequency <-> line-of-sight speed: v = lambda * f_D / 2.
