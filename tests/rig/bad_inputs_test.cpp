@@ -535,6 +535,12 @@ TEST_F(BadInputs, MessagesNameTheThingAtFault) {
   r = run_ldvrig("ins -q " + scratch().string() + " --static-s inf", scratch());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--static-s: Value inf is not a finite number above 0"));
+  for (const char* arw : {"inf", "-0.001"}) {
+    r = run_ldvrig(std::string("paper -q --arw-deg-rth ") + arw + out, scratch());
+    EXPECT_EQ(r.exit_code, 2) << arw;
+    EXPECT_THAT(r.err, HasSubstr(std::string("--arw-deg-rth: Value ") + arw + " is not a finite number of at least 0"));
+    EXPECT_FALSE(fs::exists(at("inf"))) << "nothing simulated";
+  }
 }
 
 // RFC 4180: a field with a comma, a quote, CR or LF is quoted, its quotes doubled.
