@@ -1,5 +1,8 @@
 # firmware_iface: the contract with the LDV's firmware (PROTOCOL.md), its codec (no libusb: the
-# emulated LDV uses it too), and the host driver over libusb.
+# emulated LDV uses it too), the host driver over libusb, and the device's side as a C library
+# (device/).
+add_subdirectory(device)
+
 pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 

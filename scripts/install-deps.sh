@@ -11,6 +11,7 @@ packages=(
   libusb-1.0-0-dev umockdev libumockdev-dev libglib2.0-dev libreaderwriterqueue-dev libisal-dev
   libsqlite3-dev libpq-dev postgresql libssl-dev libcpp-httplib-dev chromium
   libgtest-dev libgmock-dev libbenchmark-dev
+  gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 )
 
 missing=()

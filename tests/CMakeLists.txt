@@ -128,3 +128,25 @@ target_link_libraries(usb_capture_tests PRIVATE ldvrig_procedures ldvrig_emulate
 set_target_properties(usb_capture_tests PROPERTIES CROSSCOMPILING_EMULATOR "${UMOCKDEV_WRAPPER}")
 gtest_discover_tests(usb_capture_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 add_subdirectory(layering)
+
+# The LDV's side of PROTOCOL.md as firmware ships it (firmware_iface/device): its tests on the host
+# in every preset (under the sanitizers in asan); in the release preset also built for a Cortex-M4F
+# as a firmware builds it, held to docs/firmware.md's budget, and its tests run on QEMU's MPS2
+# AN386 (one preset is enough: the target's build does not change with the host's preset). A
+# test fails on its exit code, a failed check or fault in its output, or no test run.
+add_test(NAME DeviceLibrary.HostTests COMMAND ldv_device_tests)
+set_tests_properties(DeviceLibrary.HostTests PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "FAIL|FAULT|(^|\n)0 passed")
+if(NOT LDVRIG_SANITIZE AND NOT LDVRIG_FUZZ)
+  set(LDVD_TARGET_DIR ${CMAKE_SOURCE_DIR}/firmware_iface/device/target)
+  set(LDVD_TARGET_BUILD ${CMAKE_BINARY_DIR}/cortex-m4f)
+  add_test(NAME DeviceLibrary.CortexM4FBuild COMMAND sh -c
+    "cmake -S ${LDVD_TARGET_DIR} -B ${LDVD_TARGET_BUILD} -G Ninja -DCMAKE_TOOLCHAIN_FILE=${LDVD_TARGET_DIR}/cortex-m4f.cmake -DCMAKE_BUILD_TYPE= >/dev/null && cmake --build ${LDVD_TARGET_BUILD}")
+  add_test(NAME DeviceLibrary.CortexM4FWithinItsBudget COMMAND ${LDVD_TARGET_DIR}/check_target.py ${LDVD_TARGET_BUILD} ${CMAKE_SOURCE_DIR}/docs/firmware.md)
+  add_test(NAME DeviceLibrary.CortexM4FBudgetCheckBites COMMAND ${LDVD_TARGET_DIR}/check_target_test.py ${LDVD_TARGET_BUILD} ${CMAKE_SOURCE_DIR}/docs/firmware.md)
+  add_test(NAME DeviceLibrary.CortexM4FTestsUnderQemu COMMAND ${LDVD_TARGET_DIR}/run_qemu.sh ${LDVD_TARGET_BUILD}/ldvd_tests.elf 60)
+  set_tests_properties(DeviceLibrary.CortexM4FBuild PROPERTIES FIXTURES_SETUP cortex_m4f TIMEOUT 300)
+  set_tests_properties(DeviceLibrary.CortexM4FWithinItsBudget DeviceLibrary.CortexM4FBudgetCheckBites
+    PROPERTIES FIXTURES_REQUIRED cortex_m4f TIMEOUT 60)
+  set_tests_properties(DeviceLibrary.CortexM4FTestsUnderQemu PROPERTIES FIXTURES_REQUIRED cortex_m4f TIMEOUT 90
+    FAIL_REGULAR_EXPRESSION "FAIL|FAULT|(^|\n)0 passed")
+endif()
