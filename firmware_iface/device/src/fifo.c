@@ -1,3 +1,5 @@
+#include <stdatomic.h>
+
 #include "ldvd/fifo.h"
 
 int ldvd_fifo_init(ldvd_fifo *f, uint8_t *memory, uint32_t capacity) {

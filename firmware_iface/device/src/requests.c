@@ -1,3 +1,5 @@
+#include <stdatomic.h>
+
 #include "ldvd/descriptors.h"
 #include "ldvd/device.h"
 

@@ -1,3 +1,5 @@
+#include <stdatomic.h>
+
 #include "ldvd/device.h"
 
 #include "device_internal.h"

@@ -1,6 +1,8 @@
 /* The stream of PROTOCOL.md section 3 as the host sees it on the bulk endpoint: sequence from 0,
  * whole frames per 512-byte packet, the short packet that ends a transfer, the device's buffer and
  * its drop counter, START and STOP. */
+#include <stdatomic.h>
+
 #include "tests.h"
 
 static ldvd_device dev;

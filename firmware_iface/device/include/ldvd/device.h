@@ -10,8 +10,9 @@
  * signal processor's interrupt) and the USB one (ldvd_control, ldvd_poll, ldvd_bulk_in_done,
  * ldvd_bus_reset, ldvd_set_temperature: never two of them at once, e.g. all from the USB
  * interrupt or all from the main loop). Either may preempt the other. */
-#include <stdatomic.h>
 #include <stdint.h>
+
+#include "ldvd/atomic.h"
 
 #include "ldvd/fifo.h"
 #include "ldvd/frame.h"
@@ -81,9 +82,9 @@ typedef struct ldvd_device {
   uint32_t last_micros, uptime_ms, uptime_rest_us;
   int16_t temperature_centi_c;
   /* Written by the USB context, read by the measurement's. */
-  atomic_uint_least32_t streaming, test_pattern, requested_generation;
+  ldvd_atomic_u32 streaming, test_pattern, requested_generation;
   /* Written by the measurement's, read by the USB context. */
-  atomic_uint_least32_t frames_dropped, applied_generation, restart_at;
+  ldvd_atomic_u32 frames_dropped, applied_generation, restart_at;
   /* The measurement context's. */
   uint32_t sequence, producer_generation;
 } ldvd_device;

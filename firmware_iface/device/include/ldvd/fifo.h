@@ -5,8 +5,9 @@
  * written by one side only, with release and acquire ordering (stdatomic.h is the compiler's header,
  * not libc's; 32-bit loads and stores are lock-free on every Cortex-M). When it is full the newest
  * frame is not written: the caller counts it as dropped. */
-#include <stdatomic.h>
 #include <stdint.h>
+
+#include "ldvd/atomic.h"
 
 #include "ldvd/protocol.h"
 
@@ -17,8 +18,8 @@ extern "C" {
 typedef struct ldvd_fifo {
   uint8_t *frames;       /* capacity * LDVD_FRAME_SIZE bytes */
   uint32_t capacity;     /* frames, a power of two */
-  atomic_uint_least32_t head; /* frames written since the start, modulo 2^32: the producer's */
-  atomic_uint_least32_t tail; /* frames taken: the consumer's */
+  ldvd_atomic_u32 head; /* frames written since the start, modulo 2^32: the producer's */
+  ldvd_atomic_u32 tail; /* frames taken: the consumer's */
 } ldvd_fifo;
 
 /* 0, or -1 when capacity is not a power of two of at least LDVD_FRAMES_PER_PACKET. */
