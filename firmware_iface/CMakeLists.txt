@@ -18,3 +18,6 @@ ldvrig_layer_check(ldvrig_firmware_host)
 
 # The udev rule that lets a non-root operator open the LDV (udev/README.md).
 install(FILES udev/70-ldvrig-ldv.rules DESTINATION lib/udev/rules.d)
+
+# The conformance suite of PROTOCOL.md (conformance/README.md).
+add_subdirectory(conformance)

@@ -19,6 +19,7 @@ add_executable(ldvrig
   app/bench_args.cpp
   app/bench_commands.cpp
   app/calibrate_command.cpp
+  app/conformance_output.cpp
   app/did_you_mean.cpp
   app/ldv_commands.cpp
   app/hidden_passwords.cpp
@@ -43,6 +44,7 @@ add_executable(ldvrig
   app/simulated_bench.cpp
   app/simulated_ldv_bench.cpp
 )
-target_link_libraries(ldvrig PRIVATE ldvrig_procedures ldvrig_station ldvrig_nav_files ldvrig_nav_velocity_aided ldvrig_fixtures ldvrig_emulated_ldv CLI11::CLI11)
+target_link_libraries(ldvrig PRIVATE ldvrig_procedures ldvrig_station ldvrig_nav_files ldvrig_nav_velocity_aided ldvrig_fixtures ldvrig_emulated_ldv
+  ldvrig_ldv_conformance CLI11::CLI11)
 target_include_directories(ldvrig PRIVATE ${CMAKE_BINARY_DIR}/generated)
 install(TARGETS ldvrig RUNTIME DESTINATION bin)

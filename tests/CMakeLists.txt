@@ -108,9 +108,10 @@ if(LDVRIG_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
-add_executable(firmware_tests firmware/clock_sync_test.cpp firmware/frame_codec_test.cpp firmware/udev_rule_test.cpp)
-target_link_libraries(firmware_tests PRIVATE ldvrig_firmware_host fmt::fmt GTest::gmock GTest::gtest_main)
-target_compile_definitions(firmware_tests PRIVATE LDVRIG_UDEV_RULE="${CMAKE_SOURCE_DIR}/firmware_iface/udev/70-ldvrig-ldv.rules")
+add_executable(firmware_tests firmware/clock_sync_test.cpp firmware/frame_codec_test.cpp firmware/protocol_doc_test.cpp firmware/udev_rule_test.cpp)
+target_link_libraries(firmware_tests PRIVATE ldvrig_firmware_host ldvrig_ldv_device fmt::fmt GTest::gmock GTest::gtest_main)
+target_compile_definitions(firmware_tests PRIVATE LDVRIG_UDEV_RULE="${CMAKE_SOURCE_DIR}/firmware_iface/udev/70-ldvrig-ldv.rules"
+  LDVRIG_PROTOCOL_MD="${CMAKE_SOURCE_DIR}/firmware_iface/PROTOCOL.md")
 gtest_discover_tests(firmware_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # The USB side, through the real libusb code path under umockdev: every test runs under
@@ -127,6 +128,16 @@ add_executable(usb_capture_tests usb/ldv_capture_test.cpp)
 target_link_libraries(usb_capture_tests PRIVATE ldvrig_procedures ldvrig_emulated_ldv GTest::gmock GTest::gtest_main)
 set_target_properties(usb_capture_tests PROPERTIES CROSSCOMPILING_EMULATOR "${UMOCKDEV_WRAPPER}")
 gtest_discover_tests(usb_capture_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+# PROTOCOL.md's conformance suite against the emulated LDV and each of its mutants (a device that
+# breaks one rule): about 4.5 s a run, 24 runs; in the release preset only (the sanitizers' build
+# runs the same suite's code in the CLI test of a conforming device).
+if(NOT LDVRIG_SANITIZE AND NOT LDVRIG_FUZZ)
+  add_executable(conformance_tests usb/conformance_test.cpp)
+  target_link_libraries(conformance_tests PRIVATE ldvrig_ldv_conformance ldvrig_emulated_ldv GTest::gmock GTest::gtest_main)
+  target_compile_definitions(conformance_tests PRIVATE LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
+  set_target_properties(conformance_tests PROPERTIES CROSSCOMPILING_EMULATOR "${UMOCKDEV_WRAPPER}")
+  gtest_discover_tests(conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+endif()
 add_subdirectory(layering)
 
 # The LDV's side of PROTOCOL.md as firmware ships it (firmware_iface/device): its tests on the host

@@ -1,4 +1,4 @@
-// ldvrig ldv list|info|capture: the LDV over USB, real or emulated (--sim: an emulated LDV under
+// ldvrig ldv list|info|capture|conformance: the LDV over USB, real or emulated (--sim: an emulated LDV under
 // umockdev, in-process; main() re-runs ldvrig under umockdev-wrapper for it).
 #include <fmt/format.h>
 
@@ -8,9 +8,11 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "conformance_output.hpp"
 #include "field_checks.hpp"
 #include "finite_checks.hpp"
 #include "ldvrig/firmware_iface/ldv_device.hpp"
+#include "ldvrig/conformance/conformance.hpp"
 #include "ldvrig/fixtures/emulated_ldv.hpp"
 #include "ldvrig/rig/procedures/ldv_capture.hpp"
 #include "ldvrig/rig/procedures/ldv_identity_json.hpp"
@@ -54,7 +56,7 @@ std::unique_ptr<EmulatedLdvs> emulated(const LdvArgs& a) {
 }  // namespace
 
 void add_ldv_command(CLI::App& app, const GlobalOptions& global) {
-  CLI::App* ldv = app.add_subcommand("ldv", "The LDV over USB: list, info, capture (--sim: an emulated LDV under umockdev)");
+  CLI::App* ldv = app.add_subcommand("ldv", "The LDV over USB: list, info, capture, conformance (--sim: an emulated LDV under umockdev)");
   ldv->require_subcommand(1);
 
   auto la = std::make_shared<LdvArgs>();
@@ -97,6 +99,44 @@ void add_ldv_command(CLI::App& app, const GlobalOptions& global) {
     for (const auto& [k, v] : j.items())
       if (k != "status") fmt::print("  {:<24} {}\n", k, v.dump());
     for (const auto& [k, v] : j["status"].items()) fmt::print("  status.{:<17} {}\n", k, v.dump());
+  });
+
+  auto ka = std::make_shared<LdvArgs>();
+  CLI::App* conform = ldv->add_subcommand(
+      "conformance",
+      "Hold an LDV to PROTOCOL.md rule by rule (docs/firmware.md, \"Conformance\"): descriptors, each vendor\n"
+      "request and its STALLs, the stream at 1 kHz and 10 Hz, the test pattern, the drop counter with the\n"
+      "host not reading. A table and a verdict; exit 0 when it conforms, 1 naming each rule it breaks, 2 when\n"
+      "a rule could not be run. It sends only requests the page defines, and leaves the LDV stopped, the test\n"
+      "pattern off and its rate as it was. 4.5 s against the emulated LDV (the drop check waits, up to\n"
+      "--drop-bound-s, for the device's buffer to fill at its highest rate)");
+  add_ldv_options(conform, *ka);
+  auto drop_bound = std::make_shared<double>(30.0);
+  conform->add_option("--drop-bound-s", *drop_bound, "How long to wait, not reading, for the device to drop frames")
+      ->check(kFinitePositive)
+      ->capture_default_str();
+  std::vector<std::string> mutants(fixtures::ldv_mutant_names().begin(), fixtures::ldv_mutant_names().end());
+  conform
+      ->add_option("--sim-mutant", ka->dut.mutant, "--sim: an emulated LDV that breaks this rule of the page (a rule's id, as the table names it)")
+      ->check(CLI::IsMember(mutants))
+      ->needs(conform->get_option("--sim"));
+  conform->callback([ka, drop_bound, &global] {
+    ka->dut.fifo_frames = 1U << 14;  // --sim: a buffer of 512 KiB, as a real LDV might have: full in 0.3 s at 50 kHz
+    const auto sim = emulated(*ka);
+    fw::UsbContext usb;
+    fw::LdvDevice dev(usb, ka->serial);
+    conformance::ConformanceOptions options;
+    options.drop_bound_s = *drop_bound;
+    rig::ProgressBar bar("conformance " + dev.identity().serial, !global.quiet && !ka->json);
+    const conformance::ConformanceReport r =
+        conformance::run_conformance(dev.handle(), options, [&](double f, std::string_view phase) { bar.update(f, std::string(phase)); });
+    bar.finish();
+    if (ka->json) {
+      fmt::print("{}\n", conformance_json(r, dev.describe()).dump(2));
+    } else {
+      fmt::print("{}", conformance_table(r, dev.describe()));
+    }
+    if (const int code = conformance_exit_code(r); code != 0) throw ProcedureOutcome{code};
   });
 
   auto ca = std::make_shared<LdvArgs>();

@@ -20,6 +20,8 @@ fixtures::LdvDut emulated_dut(const SimulatedDut& d) {
   dut.scale = d.scale;
   dut.latency_s = d.latency_ms * 1e-3;
   dut.noise_seed = d.noise_seed;
+  dut.mutant = d.mutant;
+  dut.fifo_frames = d.fifo_frames;
   return dut;
 }
 

@@ -21,6 +21,8 @@ struct SimulatedDut {
   std::string serial = "LDV-SIM-0001";
   std::uint64_t noise_seed = 7;
   std::optional<std::string> other_ldv;  // --sim-other-ldv: the serial of a second LDV on the bus
+  std::optional<std::string> mutant;     // ldv conformance --sim-mutant: a DUT that breaks one rule of PROTOCOL.md
+  std::uint32_t fifo_frames = 1U << 17;  // the emulated LDV's buffer (4 MiB)
 };
 
 // A DUT without errors, fixture yaw or latency: what the `ldv` commands' --sim shows unless told.

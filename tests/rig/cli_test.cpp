@@ -663,6 +663,29 @@ TEST_F(Cli, LdvListInfoAndCaptureOnTheEmulatedLdv) {
   EXPECT_NEAR(sum_v1 / lines, 2.0 * std::cos(70.0 * std::numbers::pi / 180.0), 1e-4);
 }
 
+// ldv conformance as a firmware engineer runs it: the emulated LDV conforms (exit 0, every rule
+// PASS in the JSON), a mutant that breaks the CRC exits 1 naming that rule in the table, an unknown
+// mutant or one without --sim is refused before anything runs, and the device is left stopped.
+TEST_F(Cli, LdvConformanceJudgesTheEmulatedLdvAndAMutant) {
+  Result r = run_ldvrig("-q ldv conformance --sim --json", scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["conforms"].get<bool>());
+  EXPECT_EQ(j["failed"], 0);
+  EXPECT_EQ(j["rules"].size(), j["passed"].get<std::size_t>());
+  EXPECT_EQ(j["rules"][0]["section"], "1");
+  r = run_ldvrig("-q ldv conformance --sim --sim-mutant crc", scratch_.path());
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_THAT(r.out, ::testing::ContainsRegex("crc +3 +FAIL +[0-9]+ of [0-9]+ frames have a wrong CRC"));
+  EXPECT_THAT(r.out, HasSubstr("does NOT conform to PROTOCOL.md 1.0: 1 of 22 rules broken (crc)"));
+  r = run_ldvrig("ldv conformance --sim --sim-mutant crcc", scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--sim-mutant"));
+  r = run_ldvrig("ldv conformance --sim-mutant crc", scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("requires --sim"));
+}
+
 TEST_F(Cli, AnUnplugMidCaptureExitsWithCode2AndKeepsTheFrames) {
   const auto file = scratch_.path() / "ldv.csv";
   const Result r =

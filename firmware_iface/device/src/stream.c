@@ -3,7 +3,6 @@
 #include "ldvd/device.h"
 
 #include "device_internal.h"
-#include "little_endian.h"
 
 /* The measurement context takes up a START it has not seen yet: the new stream begins at sequence
  * 0 and at this point of the buffer (what is before it is the last stream's, and is dropped). */
@@ -69,9 +68,11 @@ void ldvd_poll(ldvd_device *dev) {
     waiting = ldvd_fifo_count(&dev->fifo);
   }
   if (!dev->transfer_open) {
+    /* A transfer opens when a frame is found waiting for it: its deadline counts from now, so that a
+     * backlog (frames made long ago, the host back to reading) goes out in full packets. */
     if (waiting == 0u) return;
     dev->transfer_open = 1u;
-    dev->transfer_first_us = ldvd_get_u32(ldvd_fifo_frame(&dev->fifo, 0u) + 8);
+    dev->transfer_first_us = dev->last_micros;
   }
   const int due = dev->last_micros - dev->transfer_first_us >= dev->flush_after_us;
   if (due) {

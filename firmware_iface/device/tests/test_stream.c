@@ -8,6 +8,13 @@
 static ldvd_device dev;
 static fake_port port;
 
+/* A fresh device with a buffer of fifo_frames, streaming, with n frames made at the clock's now. */
+static void streaming_with(uint32_t fifo_frames, uint32_t n) {
+  fake_device(&dev, &port, fifo_frames);
+  fake_start(&dev);
+  for (uint32_t i = 0u; i < n; ++i) fake_measure(&dev, &port, 1);
+}
+
 /* n measurements one output period (1 ms) apart, delivering whatever the device sends. */
 static void measure(uint32_t n) {
   for (uint32_t i = 0u; i < n; ++i) {
@@ -27,6 +34,14 @@ static uint32_t received_sequence(uint32_t k) {
   return 0xFFFFFFFFu;
 }
 
+/* The USB context for `us` microseconds: a poll and a delivery every 0.1 ms. */
+static void run_usb_for(uint32_t us) {
+  for (uint32_t t = 0u; t < us; t += 100u) {
+    port.now_us += 100u;
+    fake_deliver(&dev);
+  }
+}
+
 static uint32_t frames_received(void) {
   uint32_t n = 0u;
   for (uint32_t p = 0u; p < port.packets; ++p) n += port.lengths[p] / LDVD_FRAME_SIZE;
@@ -41,9 +56,7 @@ void test_nothing_is_sent_before_start(void) {
 }
 
 void test_frames_go_whole_sixteen_to_a_packet_from_sequence_0(void) {
-  fake_device(&dev, &port, 64u);
-  fake_start(&dev);
-  for (uint32_t i = 0u; i < 40u; ++i) fake_measure(&dev, &port, 1); /* faster than the flush: full packets */
+  streaming_with(64u, 40u);
   fake_deliver(&dev);
   fake_deliver(&dev);
   fake_deliver(&dev);
@@ -90,23 +103,32 @@ void test_when_sixteen_wait_as_the_transfer_is_due_the_short_packet_takes_fiftee
   fake_device(&dev, &port, 64u);
   fake_start(&dev);
   fake_measure(&dev, &port, 1);
-  port.now_us += 6000u; /* the first frame is past the flush time, and more have come */
+  ldvd_poll(&dev); /* the transfer opens: one frame waits */
+  port.now_us += 6000u; /* it is due, and more have come */
   for (uint32_t i = 0u; i < 19u; ++i) fake_measure(&dev, &port, 1);
   ldvd_poll(&dev);
   CHECK_EQ(port.packets, 1u);
   CHECK_EQ(port.lengths[0], 15u * LDVD_FRAME_SIZE);
-  fake_deliver(&dev); /* a new transfer: five wait, young */
+  fake_deliver(&dev); /* a new transfer: five wait, and it has just opened */
   CHECK_EQ(port.packets, 1u);
 }
 
+void test_a_backlog_goes_out_in_full_packets(void) {
+  streaming_with(64u, 64u);
+  port.now_us += 1000000u; /* the host comes back a second later: the frames are old */
+  fake_deliver(&dev);
+  fake_deliver(&dev);
+  fake_deliver(&dev);
+  fake_deliver(&dev);
+  CHECK_EQ(port.packets, 4u);
+  for (uint32_t p = 0u; p < 4u; ++p) CHECK_EQ(port.lengths[p], LDVD_PACKET_SIZE);
+}
+
 void test_a_zero_length_packet_ends_a_transfer_of_whole_packets(void) {
-  fake_device(&dev, &port, 64u);
-  fake_start(&dev);
-  for (uint32_t i = 0u; i < 16u; ++i) fake_measure(&dev, &port, 1);
+  streaming_with(64u, 16u);
   ldvd_poll(&dev);
   CHECK_EQ(port.lengths[0], 512u);
-  port.now_us += 6000u;
-  fake_deliver(&dev);
+  run_usb_for(LDVD_SHORT_PACKET_LIMIT_US);
   CHECK_EQ(port.packets, 2u);
   CHECK_EQ(port.lengths[1], 0u);
 }
@@ -140,59 +162,46 @@ void test_a_lost_measurement_is_a_gap_and_counted(void) {
   fake_measure(&dev, &port, 1);
   ldvd_on_measurement_lost(&dev, 4u);
   fake_measure(&dev, &port, 1);
-  port.now_us += 6000u;
-  fake_deliver(&dev);
+  run_usb_for(LDVD_SHORT_PACKET_LIMIT_US);
   CHECK_EQ(port.lengths[0], 2u * LDVD_FRAME_SIZE);
   CHECK_EQ(fake_sequence(&port, 0u, 1u), 5u);
   CHECK_EQ(ldvd_get_status(&dev).frames_dropped, 4u);
 }
 
 void test_start_while_streaming_is_ignored(void) {
-  fake_device(&dev, &port, 64u);
+  streaming_with(64u, 3u);
   fake_start(&dev);
   for (uint32_t i = 0u; i < 3u; ++i) fake_measure(&dev, &port, 1);
-  fake_start(&dev);
-  for (uint32_t i = 0u; i < 3u; ++i) fake_measure(&dev, &port, 1);
-  port.now_us += 6000u;
-  fake_deliver(&dev);
+  run_usb_for(LDVD_SHORT_PACKET_LIMIT_US);
   CHECK_EQ(port.lengths[0], 6u * LDVD_FRAME_SIZE);
   for (uint32_t i = 0u; i < 6u; ++i) CHECK_EQ(fake_sequence(&port, 0u, i), i);
 }
 
 void test_a_new_start_begins_at_0_and_drops_the_last_streams_frames(void) {
-  fake_device(&dev, &port, 64u);
-  fake_start(&dev);
-  for (uint32_t i = 0u; i < 5u; ++i) fake_measure(&dev, &port, 1);
+  streaming_with(64u, 5u);
   fake_stop(&dev);
   fake_measure(&dev, &port, 1); /* not made: stopped */
   fake_start(&dev);
-  port.now_us += 6000u;
-  fake_deliver(&dev);
+  run_usb_for(LDVD_SHORT_PACKET_LIMIT_US);
   CHECK_EQ(port.packets, 0u); /* nothing of the last stream after START, nor before the first new frame */
   port.now_us += 1000u;
   fake_measure(&dev, &port, 1);
-  port.now_us += 6000u;
-  fake_deliver(&dev);
+  run_usb_for(LDVD_SHORT_PACKET_LIMIT_US);
   CHECK_EQ(port.packets, 1u);
   CHECK_EQ(port.lengths[0], LDVD_FRAME_SIZE);
   CHECK_EQ(fake_sequence(&port, 0u, 0u), 0u);
 }
 
 void test_frames_made_before_stop_may_still_be_sent(void) {
-  fake_device(&dev, &port, 64u);
-  fake_start(&dev);
-  for (uint32_t i = 0u; i < 3u; ++i) fake_measure(&dev, &port, 1);
+  streaming_with(64u, 3u);
   fake_stop(&dev);
-  port.now_us += 6000u;
-  fake_deliver(&dev);
+  run_usb_for(LDVD_SHORT_PACKET_LIMIT_US);
   CHECK_EQ(port.lengths[0], 3u * LDVD_FRAME_SIZE);
   CHECK_EQ(ldvd_get_status(&dev).flags & LDVD_STATUS_STREAMING, 0u);
 }
 
 void test_a_refused_write_is_tried_again(void) {
-  fake_device(&dev, &port, 64u);
-  fake_start(&dev);
-  for (uint32_t i = 0u; i < 16u; ++i) fake_measure(&dev, &port, 1);
+  streaming_with(64u, 16u);
   port.refuse_writes = 1;
   ldvd_poll(&dev);
   ldvd_bulk_in_done(&dev); /* a stray completion takes nothing */
@@ -204,9 +213,7 @@ void test_a_refused_write_is_tried_again(void) {
 }
 
 void test_one_packet_at_a_time(void) {
-  fake_device(&dev, &port, 64u);
-  fake_start(&dev);
-  for (uint32_t i = 0u; i < 48u; ++i) fake_measure(&dev, &port, 1);
+  streaming_with(64u, 48u);
   ldvd_poll(&dev);
   ldvd_poll(&dev);
   CHECK_EQ(port.packets, 1u); /* the endpoint is busy until the packet is done */
@@ -217,9 +224,7 @@ void test_one_packet_at_a_time(void) {
 }
 
 void test_a_bus_reset_stops_the_stream(void) {
-  fake_device(&dev, &port, 64u);
-  fake_start(&dev);
-  for (uint32_t i = 0u; i < 16u; ++i) fake_measure(&dev, &port, 1);
+  streaming_with(64u, 16u);
   ldvd_poll(&dev);
   ldvd_bus_reset(&dev);
   CHECK_EQ(ldvd_get_status(&dev).flags, 0u);
@@ -236,8 +241,7 @@ void test_the_test_pattern_carries_n_and_minus_n(void) {
   CHECK_EQ(ldvd_control(&dev, &on, 0, 0u), 0u);
   fake_start(&dev);
   for (uint32_t i = 0u; i < 3u; ++i) fake_measure(&dev, &port, 1234);
-  port.now_us += 6000u;
-  fake_deliver(&dev);
+  run_usb_for(LDVD_SHORT_PACKET_LIMIT_US);
   const uint8_t *f = port.bytes[0] + 2u * LDVD_FRAME_SIZE;
   CHECK_EQ(f[12], 2u);
   CHECK_EQ(f[16] | (f[17] << 8), 0xFFFEu);

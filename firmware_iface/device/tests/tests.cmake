@@ -6,6 +6,8 @@ function(ldvd_test_sources out_var)
   set(dir ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   file(GLOB test_files CONFIGURE_DEPENDS ${dir}/test_*.c)
   list(SORT test_files)
+  # A test added to a file already there must reach the list too: editing a test file reconfigures.
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${test_files})
   set(declarations "")
   set(entries "")
   foreach(f IN LISTS test_files)

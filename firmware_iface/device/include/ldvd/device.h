@@ -77,7 +77,7 @@ typedef struct ldvd_device {
   uint8_t packet[LDVD_PACKET_SIZE]; /* the packet in flight */
   uint32_t packet_frames;           /* frames in it */
   uint8_t in_flight, transfer_open;
-  uint32_t transfer_first_us; /* the timestamp of the open transfer's first frame */
+  uint32_t transfer_first_us; /* when the open transfer's first frame was found waiting (the port's clock) */
   uint32_t frames_sent, rate_hz, start_generation, consumer_generation;
   uint32_t last_micros, uptime_ms, uptime_rest_us;
   int16_t temperature_centi_c;
