@@ -19,8 +19,9 @@ namespace {
 using namespace ldvrig;
 using conformance::Verdict;
 
-conformance::ConformanceReport run_against(std::optional<std::string> mutant) {
+conformance::ConformanceReport run_against(std::optional<std::string> mutant, std::uint8_t protocol_minor = 0) {
   fixtures::LdvDut dut;
+  dut.protocol_minor = protocol_minor;
   dut.fifo_frames = 1U << 14;  // full in 0.33 s at 50 kHz: the drop check waits no longer
   dut.mutant = std::move(mutant);
   fixtures::EmulatedLdv ldv(dut, [](double) { return nav::BenchPose{1.0, 0.0, 0.0}; });
@@ -57,6 +58,12 @@ TEST(Conformance, TheEmulatedLdvConformsToEveryRule) {
   const auto r = run_against(std::nullopt);
   EXPECT_TRUE(r.conforms()) << details(r);
   EXPECT_EQ(with(r, Verdict::kPass).size(), conformance::rules().size());
+}
+
+// PROTOCOL.md section 4: a newer minor version adds only what an older host may ignore.
+TEST(Conformance, ADeviceOfANewerMinorVersionConforms) {
+  const auto r = run_against(std::nullopt, 3);
+  EXPECT_TRUE(r.conforms()) << details(r);
 }
 
 TEST(Conformance, AnUnknownMutantIsRefusedNamingTheKnownOnes) {
