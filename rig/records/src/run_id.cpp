@@ -1,5 +1,7 @@
 #include "ldvrig/rig/records/run_id.hpp"
 
+#include <unistd.h>
+
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -12,10 +14,14 @@ namespace ldvrig::rig {
 std::string new_uuid_v7() {
   const auto ms = static_cast<std::uint64_t>(
       std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-  thread_local std::mt19937_64 rng([] {
-    std::random_device dev;  // the kernel's entropy: two processes never share a sequence
-    return (static_cast<std::uint64_t>(dev()) << 32) ^ dev();
-  }());
+  // Seeded from the kernel's entropy, again in a child after fork(): two processes never share a sequence.
+  thread_local std::mt19937_64 rng;
+  thread_local pid_t seeded_in = 0;
+  if (seeded_in != getpid()) {
+    std::random_device dev;
+    rng.seed((static_cast<std::uint64_t>(dev()) << 32) ^ dev());
+    seeded_in = getpid();
+  }
   std::array<std::uint8_t, 16> b{};
   for (int i = 0; i < 6; ++i) b[i] = static_cast<std::uint8_t>(ms >> (40 - 8 * i));
   const std::uint64_t r1 = rng(), r2 = rng();
