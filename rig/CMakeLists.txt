@@ -18,12 +18,15 @@ add_subdirectory(station)
 add_executable(ldvrig
   app/bench_args.cpp
   app/bench_commands.cpp
+  app/bench_wait_option.cpp
+  app/bench_who_command.cpp
   app/calibrate_command.cpp
   app/conformance_output.cpp
   app/did_you_mean.cpp
   app/ldv_commands.cpp
   app/hidden_passwords.cpp
   app/interlocks_json.cpp
+  app/junit_output.cpp
   app/main.cpp
   app/modbus_command.cpp
   app/nav_commands.cpp

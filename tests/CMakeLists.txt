@@ -31,9 +31,14 @@ gtest_discover_tests(nav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(rig_tests rig/bench_session_test.cpp rig/belt_test.cpp rig/modbus_link_test.cpp rig/register_map_test.cpp rig/stage_test.cpp
   rig/station_config_test.cpp rig/watchdog_bound_test.cpp rig/fault_injection_test.cpp rig/independent_client_test.cpp rig/rtu_late_reply_test.cpp
-  rig/shared_line_test.cpp rig/watchdog_line_test.cpp rig/station_check_test.cpp rig/per_axis_test.cpp rig/interlock_test.cpp)
+  rig/shared_line_test.cpp rig/watchdog_line_test.cpp rig/station_check_test.cpp rig/per_axis_test.cpp rig/interlock_test.cpp rig/bench_queue_test.cpp)
 target_link_libraries(rig_tests PRIVATE ldvrig_bench ldvrig_fixtures GTest::gmock GTest::gtest_main)
-target_compile_definitions(rig_tests PRIVATE LDVRIG_MAPS_DIR="${CMAKE_SOURCE_DIR}/fixtures/maps" LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
+# A process that queues for a bench, for the queue's tests across processes.
+add_executable(bench_queue_helper rig/bench_queue_helper.cpp)
+target_link_libraries(bench_queue_helper PRIVATE ldvrig_bench)
+add_dependencies(rig_tests bench_queue_helper)
+target_compile_definitions(rig_tests PRIVATE LDVRIG_MAPS_DIR="${CMAKE_SOURCE_DIR}/fixtures/maps" LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs"
+  LDVRIG_BENCH_QUEUE_HELPER="$<TARGET_FILE:bench_queue_helper>")
 gtest_discover_tests(rig_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Synthetic FAT runs of a fleet of stations (tests/support), and the tool that writes them.
@@ -43,10 +48,11 @@ target_link_libraries(ldvrig_synthetic_fleet PUBLIC ldvrig_records PRIVATE fmt::
 add_executable(make_fleet support/make_fleet_main.cpp)
 target_link_libraries(make_fleet PRIVATE ldvrig_synthetic_fleet CLI11::CLI11)
 
-add_executable(records_tests rig/records_test.cpp rig/fleet_stats_test.cpp)
+add_executable(records_tests rig/records_test.cpp rig/fleet_stats_test.cpp rig/junit_test.cpp)
 pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)  # to write a database of an older schema
 target_link_libraries(records_tests PRIVATE ldvrig_records ldvrig_rig_files ldvrig_synthetic_fleet fmt::fmt GTest::gmock GTest::gtest_main
   PkgConfig::TEST_SQLITE3)
+target_compile_definitions(records_tests PRIVATE LDVRIG_JUNIT_SCHEMAS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/junit-schemas")
 gtest_discover_tests(records_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # A test run's record, outcome and store, without a bench (the UNSET rule).
@@ -79,7 +85,8 @@ add_executable(cli_tests rig/cli_test.cpp rig/procedure_test.cpp rig/bad_inputs_
 target_link_libraries(cli_tests PRIVATE ldvrig_procedures ldvrig_nav_files ldvrig_fixtures GTest::gmock GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans"
   LDVRIG_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" LDVRIG_MAKE_FLEET="$<TARGET_FILE:make_fleet>"
-  LDVRIG_PAGE_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/browser/page_check.py" LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
+  LDVRIG_PAGE_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/browser/page_check.py" LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs"
+  LDVRIG_JUNIT_SCHEMAS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/junit-schemas")
 add_dependencies(cli_tests ldvrig make_fleet)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -88,7 +95,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(station_tests station/station_api_test.cpp station/station_parts_test.cpp)
 target_link_libraries(station_tests PRIVATE ldvrig_station PkgConfig::HTTPLIB GTest::gmock GTest::gtest_main)
 target_compile_definitions(station_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans"
-  LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
+  LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs" LDVRIG_JUNIT_SCHEMAS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/junit-schemas")
 add_dependencies(station_tests ldvrig)
 gtest_discover_tests(station_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # The station page in headless Chromium, as an operator uses it (tests/browser/station_page_test.py).
@@ -139,6 +146,15 @@ if(NOT LDVRIG_SANITIZE AND NOT LDVRIG_FUZZ)
   gtest_discover_tests(conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endif()
 add_subdirectory(layering)
+
+# docs/ci.md's simulated pipeline, its commands run as the page gives them (tests/ci/ci_doc_test.py):
+# a FAT of the quick plan and the conformance suite, so in the release preset only.
+if(NOT LDVRIG_SANITIZE AND NOT LDVRIG_FUZZ)
+  add_test(NAME CiDoc.TheSimulatedPipelineRunsAsWritten
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/ci/ci_doc_test.py $<TARGET_FILE:ldvrig> ${CMAKE_SOURCE_DIR}/docs/ci.md
+            ${CMAKE_CURRENT_SOURCE_DIR}/rig/plans/fat-quick.toml ${CMAKE_CURRENT_SOURCE_DIR}/junit-schemas ${CMAKE_CURRENT_BINARY_DIR}/ci-doc-job)
+  set_tests_properties(CiDoc.TheSimulatedPipelineRunsAsWritten PROPERTIES TIMEOUT 300)
+endif()
 
 # The LDV's side of PROTOCOL.md as firmware ships it (firmware_iface/device): its tests on the host
 # in every preset (under the sanitizers in asan); in the release preset also built for a Cortex-M4F

@@ -3,6 +3,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "bench_wait_option.hpp"
 #include "simulated_bench.hpp"
 
 namespace ldvrig::app {
@@ -14,6 +15,11 @@ void add_bench_options(CLI::App* cmd, BenchArgs& a) {
   cmd->add_flag("--json", a.json, "Print the result as JSON, for machines");
 }
 
+void add_controlling_bench_options(CLI::App* cmd, BenchArgs& a) {
+  add_bench_options(cmd, a);
+  add_wait_for_bench_option(cmd, a.wait_for_bench_s);
+}
+
 void with_bench(const BenchArgs& a, rig::SessionMode mode, const std::function<void(rig::BenchSession&, bool simulated)>& work,
                 const std::function<void(const rig::StationConfig&)>& refuse) {
   if (!a.sim && !a.station) throw std::invalid_argument("say which bench: --station FILE or --sim");
@@ -21,7 +27,7 @@ void with_bench(const BenchArgs& a, rig::SessionMode mode, const std::function<v
   if (a.sim) sim = std::make_unique<SimulatedBench>();
   const rig::StationConfig station = sim ? sim->station() : rig::StationConfig::load(*a.station);
   if (refuse) refuse(station);
-  rig::BenchSession session(station, mode);
+  rig::BenchSession session(station, mode, bench_wait_of(a.wait_for_bench_s));
   work(session, a.sim);
 }
 

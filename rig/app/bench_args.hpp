@@ -15,9 +15,12 @@ struct BenchArgs {
   std::optional<std::filesystem::path> station;
   bool sim = false;
   bool json = false;
+  std::optional<double> wait_for_bench_s;  // a controlling command's --wait-for-bench
 };
 
 void add_bench_options(CLI::App* cmd, BenchArgs& a);
+// A command that controls the bench also takes --wait-for-bench (a read-only one never queues).
+void add_controlling_bench_options(CLI::App* cmd, BenchArgs& a);
 
 // Runs work on a session of the configured or simulated bench, once refuse(station) has passed:
 // a command the soft limits refuse opens no session and sends nothing. A status command's session

@@ -102,7 +102,7 @@ void add_stage_command(CLI::App& app, const GlobalOptions&) {
   auto ha = std::make_shared<BenchArgs>();
   CLI::App* home = stage->add_subcommand(
       "home", std::string("Enable and home both axes (resetting a fault), and wait until they have settled at zero.\n") + kSettledStage);
-  add_bench_options(home, *ha);
+  add_controlling_bench_options(home, *ha);
   home->callback([ha] {
     with_bench(*ha, rig::SessionMode::kControl, [&](rig::BenchSession& s, bool) {
       home_both(s);
@@ -120,7 +120,7 @@ void add_stage_command(CLI::App& app, const GlobalOptions&) {
                           "the soft limits, or a speed or acceleration not above zero, is refused (exit 2, limit named)\n"
                           "before anything is sent, and so is a move of an axis that is not homed. With --sim the fresh\n"
                           "simulated stage is enabled and homed first.\n") + kSettledStage);
-  add_bench_options(move, *ma);
+  add_controlling_bench_options(move, *ma);
   move->add_option("--tilt-deg", ma->tilt_deg, "Tilt target")->required();
   move->add_option("--rot-deg", ma->rot_deg, "Rotation target")->required();
   move->add_option("--speed-deg-s", ma->speed_deg_s, "Profile speed")->capture_default_str();
@@ -156,7 +156,7 @@ void add_stage_command(CLI::App& app, const GlobalOptions&) {
       "jog", std::string("Move one axis by a small angle from where its encoder is (bring-up), at most 5 deg, and wait\n"
                          "until it has settled; refused (exit 2, nothing sent) where the end would leave the soft limits\n"
                          "or the axis is not homed.\n") + kSettledStage);
-  add_bench_options(jog, *ja);
+  add_controlling_bench_options(jog, *ja);
   jog->add_option("--axis", ja->axis, "tilt or rotation")->required()->check(CLI::IsMember({"tilt", "rotation"}));
   jog->add_option("--deg", ja->deg, "Relative angle, deg (signed)")->required()->check(CLI::Range(-5.0, 5.0));
   jog->add_option("--speed-deg-s", ja->speed_deg_s, "Profile speed")->capture_default_str()->check(kFinitePositive);
@@ -190,7 +190,7 @@ void add_belt_command(CLI::App& app, const GlobalOptions&) {
                          "watched (the encoder read, the watchdog fed), until Ctrl-C or SIGTERM (exit 3) or --seconds\n"
                          "have passed (exit 0); then stop it and wait until it is at rest: the belt never runs unwatched.\n"
                          "Above the soft limit it is refused (exit 2, limit named) before anything is sent.\n") + kSettledBelt);
-  add_bench_options(run, *ra);
+  add_controlling_bench_options(run, *ra);
   run->add_option("--speed-mps", ra->speed_mps, "Surface speed, m/s (negative runs backwards)")->required();
   run->add_option("--seconds", ra->seconds, "Hold the speed this long once settled, then stop (default: until Ctrl-C)")
       ->check(kFinitePositive);

@@ -32,6 +32,7 @@ void add_calibrate_command(CLI::App& app, const GlobalOptions& global);
 void add_paper_command(CLI::App& app, const GlobalOptions& global);
 void add_stage_command(CLI::App& app, const GlobalOptions& global);
 void add_belt_command(CLI::App& app, const GlobalOptions& global);
+void add_bench_command(CLI::App& app, const GlobalOptions& global);
 void add_modbus_command(CLI::App& app, const GlobalOptions& global);
 void add_station_command(CLI::App& app, const GlobalOptions& global);
 void add_sim_bench_command(CLI::App& app, const GlobalOptions& global);

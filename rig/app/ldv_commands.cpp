@@ -8,12 +8,15 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "bench_wait_option.hpp"
 #include "conformance_output.hpp"
+#include "junit_output.hpp"
 #include "field_checks.hpp"
 #include "finite_checks.hpp"
 #include "ldvrig/firmware_iface/ldv_device.hpp"
 #include "ldvrig/conformance/conformance.hpp"
 #include "ldvrig/fixtures/emulated_ldv.hpp"
+#include "ldvrig/rig/bench/station_config.hpp"
 #include "ldvrig/rig/procedures/ldv_capture.hpp"
 #include "ldvrig/rig/procedures/ldv_identity_json.hpp"
 #include "progress_bar.hpp"
@@ -120,11 +123,34 @@ void add_ldv_command(CLI::App& app, const GlobalOptions& global) {
       ->add_option("--sim-mutant", ka->dut.mutant, "--sim: an emulated LDV that breaks this rule of the page (a rule's id, as the table names it)")
       ->check(CLI::IsMember(mutants))
       ->needs(conform->get_option("--sim"));
-  conform->callback([ka, drop_bound, &global] {
+  auto junit = std::make_shared<std::optional<std::filesystem::path>>();
+  add_junit_option(conform, *junit);
+  auto station_file = std::make_shared<std::optional<std::filesystem::path>>();
+  auto wait_s = std::make_shared<std::optional<double>>();
+  conform
+      ->add_option("--station", *station_file, "The station whose bench holds the LDV: its bench is taken for the suite (so that no FAT\n"
+                                               "uses the LDV meanwhile; nothing on the bench moves), waiting with --wait-for-bench")
+      ->check(CLI::ExistingFile);
+  add_wait_for_bench_option(conform, *wait_s);
+  conform->get_option("--wait-for-bench")->needs(conform->get_option("--station"));
+  conform->callback([ka, drop_bound, junit, station_file, wait_s, &global] {
     ka->dut.fifo_frames = 1U << 14;  // --sim: a buffer of 512 KiB, as a real LDV might have: full in 0.3 s at 50 kHz
     const auto sim = emulated(*ka);
     fw::UsbContext usb;
-    fw::LdvDevice dev(usb, ka->serial);
+    std::optional<fw::LdvDevice> opened;
+    std::unique_ptr<rig::BenchLock> bench;  // the station's, held until the suite has left the LDV as it found it
+    std::string host = "localhost";
+    with_junit_of_errors(*junit, "ldv conformance " + ka->serial.value_or("(no LDV opened)"), "conformance", host, [&] {
+      if (*station_file) {
+        const rig::StationConfig station = rig::StationConfig::load(**station_file);
+        host = station.id;
+        std::vector<rig::LinkConfig> links;
+        for (const rig::DeviceConfig* d : station.devices()) links.push_back(d->link);
+        bench = std::make_unique<rig::BenchLock>(links, station.lock_dir, rig::this_command_line(), bench_wait_of(*wait_s));
+      }
+      opened.emplace(usb, ka->serial);
+    });
+    fw::LdvDevice& dev = *opened;
     conformance::ConformanceOptions options;
     options.drop_bound_s = *drop_bound;
     rig::ProgressBar bar("conformance " + dev.identity().serial, !global.quiet && !ka->json);
@@ -136,6 +162,7 @@ void add_ldv_command(CLI::App& app, const GlobalOptions& global) {
     } else {
       fmt::print("{}", conformance_table(r, dev.describe()));
     }
+    if (*junit) write_junit_of_conformance(**junit, r, dev.describe(), host);
     if (const int code = conformance_exit_code(r); code != 0) throw ProcedureOutcome{code};
   });
 

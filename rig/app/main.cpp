@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
   ldvrig::app::add_paper_command(app, global);
   ldvrig::app::add_stage_command(app, global);
   ldvrig::app::add_belt_command(app, global);
+  ldvrig::app::add_bench_command(app, global);
   ldvrig::app::add_modbus_command(app, global);
   ldvrig::app::add_station_command(app, global);
   ldvrig::app::add_sim_bench_command(app, global);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "bench_args.hpp"
+#include "bench_wait_option.hpp"
 #include "commands.hpp"
 #include "ldvrig/rig/bench/quantity_write.hpp"
 
@@ -101,6 +102,7 @@ void add_modbus_command(CLI::App& app, const GlobalOptions&) {
                "(an input register, a discrete input, or one the map makes read-only)\n"
                "and outside the station's soft limits (an axis's target, speed, acceleration; the belt's speed command)");
   add_quantity_options(write, *wa, true);
+  add_wait_for_bench_option(write, wa->wait_for_bench_s);
   write->add_option("value", wa->value, "The value, in SI units (rad, rad/s, m/s, ...); 0 or 1 for a coil")->required();
   write->callback([wa] {
     with_bench(

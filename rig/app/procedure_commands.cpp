@@ -9,6 +9,8 @@
 #include "commands.hpp"
 #include "field_checks.hpp"
 #include "finite_checks.hpp"
+#include "bench_wait_option.hpp"
+#include "junit_output.hpp"
 #include "ldvrig/base/data_dir.hpp"
 #include "procedure_runner.hpp"
 #include "progress_bar.hpp"
@@ -33,6 +35,8 @@ struct ProcedureArgs {
   std::optional<std::string> accept_calibration_of, accept_reason;
   std::optional<double> time_limit_s;
   bool allow_expired_station = false;
+  std::optional<std::filesystem::path> junit;
+  std::optional<double> wait_for_bench_s;
   SimulatedDut dut;
 };
 
@@ -59,6 +63,8 @@ void add_procedure_options(CLI::App* cmd, ProcedureArgs& a) {
   cmd->add_flag("--allow-expired-station", a.allow_expired_station,
                 "Run although a certificate of the station's instruments ([[certificates]]) has expired; the record and the\n"
                 "report say so in red");
+  add_junit_option(cmd, a.junit);
+  add_wait_for_bench_option(cmd, a.wait_for_bench_s);
   add_simulated_dut_options(cmd, a.dut);
   cmd->add_option("--sim-config", a.sim_config, "--sim: the simulated stage and belt's configuration, with injected faults "
                                                 "(as for sim-bench; fixtures/sim-bench/example.toml)")->check(CLI::ExistingFile);
@@ -94,13 +100,15 @@ std::string operator_of(const ProcedureArgs& a, const rig::StationConfig& statio
 
 // Opens the bench (real or simulated) and runs the procedure, prints the summary, and turns the
 // outcome into the exit code.
-void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const std::string& kind, const std::string& verdict_label) {
+void run_procedure_and_say(const ProcedureArgs& a, const GlobalOptions& global, const std::string& kind, const std::string& verdict_label,
+                           std::string& station_id) {
   if (!a.sim && !a.station) throw std::invalid_argument("say which bench: --station FILE or --sim");
   std::unique_ptr<SimulatedLdvBench> sim;
   if (a.sim)
     sim = std::make_unique<SimulatedLdvBench>(
         a.dut, a.sim_config ? fixtures::SimBenchConfig::load(*a.sim_config) : fixtures::SimBenchConfig::defaults());
   const rig::StationConfig station = sim ? sim->station() : rig::StationConfig::load(*a.station);
+  station_id = station.id;
   ProcedureInputs in;
   in.kind = kind;
   in.serial = a.serial;
@@ -114,6 +122,7 @@ void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const st
   in.command_line = global.command_line;
   in.time_limit_s = a.time_limit_s;
   in.allow_expired_station = a.allow_expired_station;
+  in.bench_wait = bench_wait_of(a.wait_for_bench_s);
   const std::string shared = station_database(a.shared_db, station.results_shared, station, "");
   // The bar is named after the LDV found, which --serial may leave to the bus.
   std::optional<rig::ProgressBar> bar;
@@ -128,9 +137,20 @@ void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const st
   print_summary(r, verdict_label,
                 !checkout ? "" : pass ? "GO: the stored calibration holds" : "NO-GO: do not drive with this calibration");
   fmt::print("database: {} (run {})\n", shown_database(in.db), r.run_id);
+  if (a.junit) {
+    write_junit_of_run(*a.junit, r);
+    fmt::print("junit:    {}\n", a.junit->string());
+  }
   std::fflush(stdout);
   if (!shared.empty()) sync_after_run(in.db, shared, a.sync_simulated);
   if (r.outcome != rig::TestOutcome::kPass) throw ProcedureOutcome{rig::exit_code(r.outcome)};
+}
+
+// The run, and where it could not begin (or ended by an exception), the JUnit file of why.
+void run_procedure(const ProcedureArgs& a, const GlobalOptions& global, const std::string& kind, const std::string& verdict_label) {
+  std::string station_id;
+  with_junit_of_errors(a.junit, kind + " " + a.serial.value_or("(no LDV opened)"), kind, station_id,
+                       [&] { run_procedure_and_say(a, global, kind, verdict_label, station_id); });
 }
 
 }  // namespace

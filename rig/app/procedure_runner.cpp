@@ -22,10 +22,10 @@ rig::ProcedureResult run_procedure_on(const rig::StationConfig& station, const P
   rig::check_before_moving(fat ? rig::ProcedureNeeds::fat(plan) : rig::ProcedureNeeds::checkout(), plan, limits, station);
   rig::require_fresh_out_folder(in.out);
   const std::unique_ptr<rig::ResultStore> store = open_store_for_writing(in.db);
+  rig::BenchSession session(station, rig::SessionMode::kControl, in.bench_wait);
   fw::UsbContext usb;
   fw::LdvDevice ldv(usb, in.serial);
   in.ldv_opened(ldv.identity().serial);
-  rig::BenchSession session(station);
   rig::ProcedureSetup setup{session, ldv, plan, limits, *store, in.out, in.operator_name, in.command_line, in.time_limit_s,
                             in.allow_expired_station, in.accept_calibration, in.progress, in.run_id, in.events};
   return fat ? rig::run_fat(setup) : rig::run_checkout(setup, *in.calib);

@@ -23,12 +23,15 @@ struct ProcedureInputs {
   std::optional<double> time_limit_s;
   bool allow_expired_station = false;
   std::string run_id;  // as announced (the station server); empty: a new one
+  rig::BenchWait bench_wait;  // --wait-for-bench: how long to wait for the bench, in its queue
   rig::RunEventSink events;
   std::function<void(const std::string& ldv_serial)> ldv_opened = [](const std::string&) {};  // before the run begins
   std::function<void(double fraction, const std::string& doing)> progress = [](double, const std::string&) {};
 };
 
-// Runs it; throws (before any run begins) when the files, the database, the LDV or the bench refuse.
+// Runs it; throws (before any run begins) when the files, the database, the bench or the LDV refuse.
+// The bench is taken (waited for, in.bench_wait) before the LDV is opened: a second run on the
+// station waits for the first without holding its LDV.
 rig::ProcedureResult run_procedure_on(const rig::StationConfig& station, const ProcedureInputs& in);
 
 // The results databases of a station: the option where given, else the station file's [results]

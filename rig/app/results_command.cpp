@@ -135,8 +135,11 @@ nlohmann::json stats_json(const rig::FleetStats& s) {
                                  {"capability_count", m.capability_count}, {"limits_versions", m.limits_versions},
                                  {"limits_differ", m.limits_differ}});
   for (const rig::YieldRow& y : s.yields)
-    j["yields"].push_back({{"by", y.by}, {"key", y.key}, {"kind", y.kind}, {"runs", y.runs}, {"duts", y.duts}, {"first_pass", y.first_pass},
-                           {"final_pass", y.final_pass}, {"first_pass_yield", y.first_pass_yield()}, {"final_yield", y.final_yield()}});
+    j["yields"].push_back({{"by", y.by}, {"key", y.key}, {"kind", y.kind}, {"runs", y.runs}, {"aborted", y.aborted}, {"duts", y.duts},
+                           {"first_attempts", y.first_attempts}, {"first_pass", y.first_pass}, {"final_pass", y.final_pass},
+                           {"retests", y.retests},
+                           {"first_pass_yield", y.first_attempts ? nlohmann::json(y.first_pass_yield()) : nlohmann::json(nullptr)}, {"final_yield", y.final_yield()},
+                           {"retest_rate", y.retest_rate()}});
   for (const rig::FailedRun& f : s.failures) {
     nlohmann::json failed = nlohmann::json::array();
     for (const rig::Measurement& m : f.failed)
@@ -158,11 +161,14 @@ void print_stats(const rig::FleetStats& s, const std::string& source) {
                m.sd, m.min, m.max, opt(m.low), opt(m.high), rig::capability_text(m), versions,
                m.limits_differ ? " (some runs judged against other limits)" : "");
   }
-  fmt::print("\n{:<8} {:<44} {:<9} {:>5} {:>5} {:>17} {:>12}\n", "yield by", "", "procedure", "runs", "DUTs", "first-pass yield",
-             "final yield");
+  fmt::print("\n{:<8} {:<44} {:<9} {:>5} {:>7} {:>5} {:>17} {:>12} {:>12}\n", "yield by", "", "procedure", "runs", "aborted", "DUTs",
+             "first-pass yield", "final yield", "retest rate");
   for (const rig::YieldRow& y : s.yields)  // 44: a limits file's "NAME VERSION (sha256 1a2b3c4d5e6f)"
-    fmt::print("{:<8} {:<44} {:<9} {:>5} {:>5} {:>15.1f} % {:>10.1f} %\n", y.by, y.key, y.kind, y.runs, y.duts, 100 * y.first_pass_yield(),
-               100 * y.final_yield());
+    fmt::print("{:<8} {:<44} {:<9} {:>5} {:>7} {:>5} {:>17} {:>10.1f} % {:>10.1f} %\n", y.by, y.key, y.kind, y.runs, y.aborted, y.duts,
+               y.first_attempts ? fmt::format("{:.1f} %", 100 * y.first_pass_yield()) : "- (no 1st)", 100 * y.final_yield(),
+               100 * y.retest_rate());
+  fmt::print("(ABORTED runs are left out of the yields; ERROR and TIMEOUT count as not passed. First-pass yield: of the DUTs whose\n"
+             " first attempt is in the group; final yield: their last run in it; retest rate: the runs that were a retest)\n");
   fmt::print("\n{} run{} did not pass\n", s.failures.size(), s.failures.size() == 1 ? "" : "s");
   for (const rig::FailedRun& f : s.failures) {
     std::string what;
@@ -203,12 +209,13 @@ void add_results_command(CLI::App& app, const GlobalOptions& global) {
     // A station's own database says which runs are not yet in a shared one; the shared one, where each came from.
     const bool local = !rig::is_postgres_name(la->db);
     std::size_t unsynced = 0;
-    fmt::print("{:<44} {:<9} {:<14} {:<12} {:<10} {:<21} {:<13} {}\n", "run", "kind", "DUT", "station", "bench", "started", "outcome",
-               local ? "synced" : "");
+    fmt::print("{:<44} {:<9} {:<14} {:>7} {:<12} {:<10} {:<21} {:<13} {}\n", "run", "kind", "DUT", "attempt", "station", "bench", "started",
+               "outcome", local ? "synced" : "");
     for (const auto& r : runs) {
       const bool finished = !r.outcome.empty();
       unsynced += finished && r.synced_to.empty() && !r.info.simulated ? 1 : 0;
-      fmt::print("{:<44} {:<9} {:<14} {:<12} {:<10} {:<21} {:<13} {}\n", r.info.id, r.info.kind, r.info.dut_serial, r.info.station_id,
+      fmt::print("{:<44} {:<9} {:<14} {:>7} {:<12} {:<10} {:<21} {:<13} {}\n", r.info.id, r.info.kind, r.info.dut_serial,
+                 r.info.attempt > 0 ? std::to_string(r.info.attempt) : "-", r.info.station_id,
                  r.info.simulated ? "simulated" : "real", r.info.started, finished ? r.outcome : "(unfinished)",
                  !local ? "" : !finished ? "-" : r.synced_to.empty() ? "no" : "yes");
     }

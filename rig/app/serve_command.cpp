@@ -8,9 +8,11 @@
 #include <cstdlib>
 #include <mutex>
 
+#include "bench_wait_option.hpp"
 #include "commands.hpp"
 #include "finite_checks.hpp"
 #include "interlocks_json.hpp"
+#include "junit_output.hpp"
 #include "ldvrig/base/data_dir.hpp"
 #include "ldvrig/firmware_iface/ldv_device.hpp"
 #include "ldvrig/rig/bench/interrupt.hpp"
@@ -41,6 +43,7 @@ struct ServeArgs {
   std::filesystem::path fat_plan = kFixtures / "plans" / "fat.toml", checkout_plan = kFixtures / "plans" / "checkout.toml";
   std::filesystem::path limits = kFixtures / "limits" / "fat-limits.toml";
   std::optional<double> time_limit_s;
+  std::optional<double> wait_for_bench_s;  // each run's
   double operator_idle_min = 30;  // the page forgets its operator after this long without a touch or a run
   bool allow_expired_station = false;
   std::optional<std::filesystem::path> sim_config;
@@ -182,7 +185,12 @@ class StationSide {
     in.run_id = id;
     in.events = reporter.event;
     in.progress = reporter.progress;
-    const rig::ProcedureResult r = run_procedure_on(station_, in);
+    in.bench_wait = bench_wait_of(args_.wait_for_bench_s, [&](const std::string& line) { reporter.progress(0.0, line); });
+    const std::filesystem::path junit = out / "junit.xml";  // beside the record, for a CI job that drives the station's API
+    rig::ProcedureResult r;
+    with_junit_of_errors(junit, request.procedure + " " + request.serial, request.procedure, station_.id,
+                         [&] { r = run_procedure_on(station_, in); });
+    write_junit_of_run(junit, r);
     fmt::print("run {}: {}{}\n", id, to_string(r.outcome), r.why.empty() ? "" : " (" + r.why + ")");
     std::fflush(stdout);
     if (!shared_.empty()) sync_after_run(db_, shared_, args_.sync_simulated);
@@ -190,7 +198,7 @@ class StationSide {
     for (const rig::Measurement& m : r.measurements)
       if (m.outcome == rig::MeasurementOutcome::kFail || m.outcome == rig::MeasurementOutcome::kUnset) failed.push_back(m.name);
     nlohmann::json end{{"outcome", to_string(r.outcome)}, {"why", r.why}, {"failed", failed}, {"record", "/runs/" + id + "/record.json"},
-                       {"report", "/runs/" + id + "/report.html"}};
+                       {"report", "/runs/" + id + "/report.html"}, {"junit", "/runs/" + id + "/junit.xml"}};
     if (!r.calibration.empty()) end["calibration"] = "/runs/" + id + "/calib.json";
     try {  // what the encoders read as the run ended: the page shows the bench at rest
       end["bench_at_end"] = rig::read_json_file(r.record).value("bench_at_end", nlohmann::json(nullptr));
@@ -248,6 +256,7 @@ void add_serve_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--checkout-plan", a->checkout_plan, "The checkout's bench plan (TOML)")->check(CLI::ExistingFile)->capture_default_str();
   cmd->add_option("--limits", a->limits, "Limits file (TOML)")->check(CLI::ExistingFile)->capture_default_str();
   cmd->add_option("--time-limit-s", a->time_limit_s, "End a run as TIMEOUT past this long")->check(kFinitePositive);
+  add_wait_for_bench_option(cmd, a->wait_for_bench_s);
   cmd->add_option("--operator-idle-min", a->operator_idle_min,
                   "The page asks for the operator again after the station has been idle this long (no touch, no key,\n"
                   "no run): a shift change does not sign the next shift's runs with the last name")

@@ -2,6 +2,7 @@
 add_library(ldvrig_bench
   src/belt.cpp
   src/bench_lock.cpp
+  src/bench_queue.cpp
   src/bench_session.cpp
   src/certificates.cpp
   src/heartbeat.cpp
@@ -19,5 +20,5 @@ add_library(ldvrig_bench
   src/watchdog_bound.cpp
 )
 target_include_directories(ldvrig_bench PUBLIC include)
-target_link_libraries(ldvrig_bench PUBLIC ldvrig_registers ldvrig_rig_files Threads::Threads PRIVATE PkgConfig::LIBMODBUS fmt::fmt)
+target_link_libraries(ldvrig_bench PUBLIC ldvrig_registers ldvrig_rig_files Threads::Threads PRIVATE ldvrig_base PkgConfig::LIBMODBUS fmt::fmt)
 ldvrig_layer_check(ldvrig_bench)

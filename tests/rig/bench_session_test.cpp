@@ -1,5 +1,6 @@
 // The emergency path: whatever ends a session by an exception stops the belt and the stage; one
 // session controls a bench, and a read-only one writes nothing.
+#include "ldvrig/rig/bench/bench_queue.hpp"
 #include "ldvrig/rig/bench/bench_session.hpp"
 
 #include <gmock/gmock.h>
@@ -100,7 +101,11 @@ TEST(BenchLock, DiesWithItsHolder) {
     std::ifstream in(file);
     std::getline(in, holder);
   }
-  EXPECT_EQ(holder, "pid " + std::to_string(child) + ": the child");
+  const BenchClaimant who = claimant_from(holder);  // the holder's line: pid, user, command, since
+  EXPECT_EQ(who.pid, child);
+  EXPECT_EQ(who.command, "the child");
+  EXPECT_FALSE(who.user.empty());
+  EXPECT_EQ(who.since.size(), std::string("2026-12-23T19:39:18Z").size());
   EXPECT_THROW(BenchLock({link}, dir, "the parent"), BenchBusy);
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);

@@ -16,6 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "eventually.hpp"
+
 namespace ldvrig::test {
 
 struct Result {
@@ -58,15 +60,5 @@ struct Spawned {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 };
-
-// Waits, with a bound (10 s unless told), until pred() holds.
-inline bool eventually(const std::function<bool()>& pred, std::chrono::seconds bound = std::chrono::seconds(10)) {
-  const auto deadline = std::chrono::steady_clock::now() + bound;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
-}
 
 }  // namespace ldvrig::test

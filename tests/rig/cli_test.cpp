@@ -19,6 +19,7 @@
 
 #include "../nav/test_util.hpp"
 #include "cli_helpers.hpp"
+#include "junit_check.hpp"
 #include "pty_pair.hpp"
 #include "ldvrig/fixtures/sim_belt.hpp"
 #include "ldvrig/fixtures/sim_stage.hpp"
@@ -459,7 +460,7 @@ TEST_F(Cli, OneMoverPerBenchAndAStatusCommandLeavesItsWatchdogArmed) {
   }));
   Result r = run_ldvrig("belt run --speed-mps 1" + station, scratch_.path());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("the bench is controlled by another session (pid " + std::to_string(mover.pid) + ": "));
+  EXPECT_THAT(r.err, HasSubstr("the bench is controlled by another session (pid " + std::to_string(mover.pid) + " ("));
   EXPECT_THAT(r.err, HasSubstr("stage move --tilt-deg 15"));
   r = run_ldvrig("belt status" + station, scratch_.path());  // read-only: no lock needed, nothing written
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -475,6 +476,54 @@ TEST_F(Cli, OneMoverPerBenchAndAStatusCommandLeavesItsWatchdogArmed) {
   }));
   EXPECT_LT(tilt["position_deg"].get<double>(), 14.0);
   EXPECT_EQ(run_ldvrig("stage home" + station, scratch_.path()).exit_code, 0);  // the lock died with the mover
+}
+
+// A second controller that may wait (--wait-for-bench) queues: bench who lists the holder and it,
+// one whose wait runs out exits 2 naming the holder, and the waiter gets the bench once the holder
+// has ended (here by Ctrl-C).
+TEST_F(Cli, ASecondControllerWaitsItsTurnAndBenchWhoShowsTheHolderAndTheQueue) {
+  SimBenchProcess bench("", scratch_.path());
+  ASSERT_TRUE(bench.ready) << slurp(scratch_.path() / "bg-err.txt");
+  const std::string station = " --station " + bench.station.string();
+  const auto mover_out = scratch_.path() / "mover", waiter_out = scratch_.path() / "waiter";
+  std::filesystem::create_directories(mover_out);
+  std::filesystem::create_directories(waiter_out);
+  ASSERT_EQ(run_ldvrig("stage home" + station, scratch_.path()).exit_code, 0);
+  Spawned mover("stage move --tilt-deg 15 --rot-deg 0 --speed-deg-s 1" + station, mover_out);  // 15 s of travel
+  const auto who = [&] { return nlohmann::json::parse(run_ldvrig("bench who --json" + station, scratch_.path()).out); };
+  ASSERT_TRUE(eventually([&] { return who()["holder"].is_object(); }));
+  EXPECT_EQ(who()["holder"]["pid"], mover.pid);
+  EXPECT_THAT(who()["holder"]["command"].get<std::string>(), HasSubstr("stage move --tilt-deg 15"));
+  Result late = run_ldvrig("belt run --speed-mps 0.5 --seconds 0.5 --wait-for-bench 0.2s" + station, scratch_.path());
+  EXPECT_EQ(late.exit_code, 2);
+  EXPECT_THAT(late.err, HasSubstr("waited 0.2 s for the bench (--wait-for-bench), and it is still controlled by another session (pid " +
+                                  std::to_string(mover.pid) + " ("));
+  // The conformance suite on a station takes its bench too (no FAT may use the LDV meanwhile).
+  const auto junit = scratch_.path() / "conformance.xml";
+  Result suite = run_ldvrig("-q ldv conformance --sim --wait-for-bench 0.2s --junit " + junit.string() + station, scratch_.path());
+  EXPECT_EQ(suite.exit_code, 2);
+  EXPECT_THAT(suite.err, HasSubstr("still controlled by another session (pid " + std::to_string(mover.pid) + " ("));
+  EXPECT_EQ(junit_schema_problems(junit), "");
+  EXPECT_EQ(junit_xpath(junit, "/testsuite/@hostname"), "sim-bench");
+  EXPECT_THAT(junit_xpath(junit, "//testcase/error/@message"), HasSubstr("waited 0.2 s for the bench"));
+  Spawned waiter("belt run --speed-mps 0.5 --seconds 0.5 --wait-for-bench 10min" + station, waiter_out);
+  ASSERT_TRUE(eventually([&] { return who()["queue"].size() == 1; }));
+  EXPECT_EQ(who()["queue"][0]["pid"], waiter.pid);
+  EXPECT_EQ(who()["queue"][0]["position"], 1);
+  const Result text = run_ldvrig("bench who" + station, scratch_.path());
+  EXPECT_THAT(text.out, HasSubstr("held by pid " + std::to_string(mover.pid) + " ("));
+  EXPECT_THAT(text.out, HasSubstr("  1. pid " + std::to_string(waiter.pid) + " ("));
+  EXPECT_THAT(run_ldvrig("belt run --speed-mps 0.5" + station, scratch_.path()).err, HasSubstr("promised to 1 session queued first"));
+  kill(mover.pid, SIGINT);
+  EXPECT_EQ(mover.wait_exit(), 3);
+  EXPECT_EQ(waiter.wait_exit(), 0) << slurp(waiter_out / "bg-err.txt");
+  EXPECT_THAT(slurp(waiter_out / "bg-err.txt"), HasSubstr("ldvrig: waiting for the bench (up to 600 s): it is controlled by another session"));
+  EXPECT_THAT(slurp(waiter_out / "bg-err.txt"), HasSubstr("ldvrig: the bench is ours, after "));
+  EXPECT_EQ(who()["holder"], nullptr);
+  EXPECT_EQ(who()["queue"], nlohmann::json::array());
+  // Read-only commands neither queue nor take the option.
+  EXPECT_EQ(run_ldvrig("belt status --wait-for-bench 1s" + station, scratch_.path()).exit_code, 2);
+  EXPECT_THAT(run_ldvrig("belt run --speed-mps 0.5 --wait-for-bench 5parsecs" + station, scratch_.path()).err, HasSubstr("not a duration"));
 }
 
 TEST_F(Cli, SimBenchInjectsTheConfiguredFaultAndTheMoveEndsWithItsCode) {
@@ -674,8 +723,15 @@ TEST_F(Cli, LdvConformanceJudgesTheEmulatedLdvAndAMutant) {
   EXPECT_EQ(j["failed"], 0);
   EXPECT_EQ(j["rules"].size(), j["passed"].get<std::size_t>());
   EXPECT_EQ(j["rules"][0]["section"], "1");
-  r = run_ldvrig("-q ldv conformance --sim --sim-mutant crc", scratch_.path());
+  r = run_ldvrig("-q ldv conformance --sim --sim-mutant crc --junit " + (scratch_.path() / "conformance.xml").string(), scratch_.path());
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  const auto junit = scratch_.path() / "conformance.xml";
+  EXPECT_EQ(junit_schema_problems(junit), "");
+  EXPECT_EQ(junit_xpath(junit, "/testsuite/@tests"), std::to_string(j["rules"].size()));
+  EXPECT_EQ(junit_xpath(junit, "/testsuite/@failures"), "1");
+  EXPECT_EQ(junit_xpath(junit, "//testcase[failure]/@name"), "crc");
+  EXPECT_EQ(junit_xpath(junit, "//testcase[@name='crc']/@classname"), "conformance.stream");
+  EXPECT_GT(std::stod(junit_xpath(junit, "//testcase[@name='crc']/@time")), 0.0);
   EXPECT_THAT(r.out, ::testing::ContainsRegex("crc +3 +FAIL +[0-9]+ of [0-9]+ frames have a wrong CRC"));
   EXPECT_THAT(r.out, HasSubstr("does NOT conform to PROTOCOL.md 1.0: 1 of 22 rules broken (crc)"));
   r = run_ldvrig("ldv conformance --sim --sim-mutant crcc", scratch_.path());
@@ -876,9 +932,19 @@ TEST_F(Cli, StationCheckSaysWhetherTheStationIsUsable) {
     text.replace(at, 9, "\"" + std::string(LDVRIG_FIXTURE_MAPS_DIR) + "/");
   text.replace(text.find("port = 1502"), 11, "port = 1");
   std::ofstream(station) << text;
-  r = run_ldvrig("station check --no-ldv --station " + station.string(), scratch_.path());
+  r = run_ldvrig("station check --no-ldv --station " + station.string() + " --junit " + (scratch_.path() / "check.xml").string(), scratch_.path());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.out, HasSubstr("verdict: NOT usable: stage answers, belt answers"));
+  const auto junit = scratch_.path() / "check.xml";
+  EXPECT_EQ(junit_schema_problems(junit), "");
+  EXPECT_EQ(junit_xpath(junit, "//testcase[@classname='station_check.stage' and @name='answers']/failure/@type"), "FAIL");
+  EXPECT_EQ(junit_xpath(junit, "/testsuite/@hostname"), "example-bench-01");
+  // One that cannot even be read is one error, in the same file.
+  std::ofstream(station) << "[station]\nid = \"x\"\nbogus = 1\n";
+  r = run_ldvrig("station check --no-ldv --station " + station.string() + " --junit " + (scratch_.path() / "check.xml").string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(junit_schema_problems(junit), "");
+  EXPECT_THAT(junit_xpath(junit, "//testcase/error/@message"), HasSubstr("stage: missing section"));
   // An expired certificate of the bench's instruments makes it unusable for a FAT.
   const auto config = scratch_.path() / "bench.toml";
   std::ofstream(config) << "[[certificates]]\ninstrument = \"tilt encoder\"\nid = \"CAL-1\"\ndue = 2020-01-31\n";

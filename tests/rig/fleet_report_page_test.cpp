@@ -21,7 +21,7 @@ TEST(FleetReportPage, OpensInChromiumWithNoConsoleErrorAndNamesTheDriftingStatio
   ASSERT_EQ(stats.exit_code, 0) << stats.err;
   EXPECT_THAT(stats.out, HasSubstr("240 finished runs in " + db.string()));
   EXPECT_THAT(stats.out, ::testing::ContainsRegex("dtheta1_deg +deg +240 .* ldv-acceptance 1.0 \\(sha256 b{12}\\) \\(240\\)"));
-  EXPECT_THAT(stats.out, ::testing::ContainsRegex("station +ST-03 +fat +60 +[0-9]+ +[0-9.]+ % +100.0 %"));
+  EXPECT_THAT(stats.out, ::testing::ContainsRegex("station +ST-03 +fat +60 +0 +[0-9]+ +[0-9.]+ % +100.0 % +[0-9.]+ %"));
   EXPECT_THAT(stats.out, HasSubstr("runs did not pass"));
   const Result made = run_ldvrig("results report --db " + db.string() + " --out " + page.string(), dir);
   ASSERT_EQ(made.exit_code, 0) << made.err;
@@ -30,6 +30,7 @@ TEST(FleetReportPage, OpensInChromiumWithNoConsoleErrorAndNamesTheDriftingStatio
                                     " --eval \"document.querySelectorAll('svg.chart').length\""
                                     " --eval \"document.getElementById('stands-apart').innerText\""
                                     " --eval \"document.querySelectorAll('#yields tr').length\""
+                                    " --eval \"document.querySelector('#yields tr').innerText\""
                                     " --eval \"document.querySelectorAll('section.measurement').length\""
                                     " --eval \"document.documentElement.scrollWidth <= 1280\"");
   const nlohmann::json r = nlohmann::json::parse(out.substr(out.find('{')), nullptr, false);
@@ -46,6 +47,8 @@ TEST(FleetReportPage, OpensInChromiumWithNoConsoleErrorAndNamesTheDriftingStatio
   EXPECT_THAT(v["document.getElementById('stands-apart').innerText"].get<std::string>(), ::testing::Not(HasSubstr("ST-01")));
   // all, four stations, one plan, one limits version, each with a header: 1 + 7 rows.
   EXPECT_EQ(v["document.querySelectorAll('#yields tr').length"], 8) << out;
+  for (const char* column : {"aborted", "first-pass yield", "final yield", "retest rate"})
+    EXPECT_THAT(v["document.querySelector('#yields tr').innerText"].get<std::string>(), HasSubstr(column)) << out;
   EXPECT_EQ(v["document.documentElement.scrollWidth <= 1280"], true) << out;
   std::filesystem::remove_all(dir);
 }

@@ -82,12 +82,16 @@ TEST(FleetStats, TheFiguresAreThoseWorkedOutByHand) {
   const YieldRow all = yield("all", "all");
   EXPECT_EQ(all.runs, 5u);
   EXPECT_EQ(all.duts, 3u);
+  EXPECT_EQ(all.first_attempts, 3u);
   EXPECT_EQ(all.first_pass, 1u);  // A
   EXPECT_EQ(all.final_pass, 3u);  // A, B after its retest, C under the new limits
-  const YieldRow st2 = yield("station", "ST-2");  // B's retest (passed first there), C twice
+  EXPECT_EQ(all.retests, 2u);     // B's and C's second runs (no attempt stored: their order)
+  const YieldRow st2 = yield("station", "ST-2");  // B's retest, C's first attempt (failed) and its retest
   EXPECT_EQ(st2.duts, 2u);
-  EXPECT_EQ(st2.first_pass, 1u);
+  EXPECT_EQ(st2.first_attempts, 1u);
+  EXPECT_EQ(st2.first_pass, 0u);
   EXPECT_EQ(st2.final_pass, 2u);
+  EXPECT_EQ(st2.retests, 2u);
   const YieldRow old_limits = yield("limits", "ldv-acceptance 1.0");
   EXPECT_EQ(old_limits.duts, 3u);
   EXPECT_EQ(old_limits.final_pass, 2u);  // C's last run under 1.0 failed
@@ -98,6 +102,69 @@ TEST(FleetStats, TheFiguresAreThoseWorkedOutByHand) {
   EXPECT_EQ(s.failures[0].failed[0].name, "x");
   EXPECT_EQ(s.failures[0].failed[0].value, 12);
   EXPECT_EQ(s.failures[1].run.info.id, "r4");
+}
+
+// Retests: the attempts the store numbers (an ABORTED run is no attempt: the next run is the same
+// one), first-pass yield, final yield and retest rate with ABORTED runs left out and ERROR counted
+// as not passed, per station and per procedure, against figures worked out by hand.
+TEST(FleetStats, RetestsFirstPassAndFinalYieldAreThoseWorkedOutByHand) {
+  const auto store = open_sqlite_store(fresh_db("retests.db"));
+  const auto run = [&](const std::string& id, const std::string& serial, const std::string& station, const std::string& started,
+                       TestOutcome outcome, const std::string& kind = "fat") {
+    RunInfo info = a_fat(id, serial, station, started, "1.0");
+    info.kind = kind;
+    info.attempt = store->next_attempt(serial, kind);  // as a TestRun numbers it
+    store->begin_run(info);
+    store->end_run(id, outcome, started, "");
+    return info.attempt;
+  };
+  EXPECT_EQ(run("r1", "E", "ST-1", "2026-11-03T08:00:00Z", TestOutcome::kAborted), 1);
+  EXPECT_EQ(run("r2", "E", "ST-1", "2026-11-03T09:00:00Z", TestOutcome::kFail), 1);  // the aborted run was no attempt
+  EXPECT_EQ(run("r3", "E", "ST-1", "2026-11-03T10:00:00Z", TestOutcome::kPass), 2);
+  EXPECT_EQ(run("r4", "F", "ST-1", "2026-11-03T11:00:00Z", TestOutcome::kError), 1);
+  EXPECT_EQ(run("r5", "F", "ST-2", "2026-11-03T12:00:00Z", TestOutcome::kPass), 2);
+  EXPECT_EQ(run("r6", "G", "ST-1", "2026-11-03T13:00:00Z", TestOutcome::kPass), 1);
+  EXPECT_EQ(run("r7", "G", "ST-1", "2026-11-03T14:00:00Z", TestOutcome::kPass, "checkout"), 1);  // another procedure: its own count
+  std::vector<int> stored;
+  for (const RunSummary& r : store->runs({})) stored.push_back(r.info.attempt);
+  EXPECT_EQ(stored, (std::vector<int>{1, 1, 2, 1, 2, 1, 1}));
+
+  const FleetStats s = fleet_stats(load_fleet(*store, {}));
+  const auto yield = [&](const std::string& by, const std::string& key, const std::string& kind) {
+    for (const YieldRow& y : s.yields)
+      if (y.by == by && y.key == key && y.kind == kind) return y;
+    ADD_FAILURE() << "no yield row " << by << " " << key << " " << kind;
+    return YieldRow{};
+  };
+  // FAT, all: judged runs r2..r6 (r1 aborted); E, F, G; first attempts r2 FAIL, r4 ERROR, r6 PASS;
+  // last runs r3 PASS, r5 PASS, r6 PASS; retests r3 and r5.
+  const YieldRow all = yield("all", "all", "fat");
+  EXPECT_EQ(all.runs, 5u);
+  EXPECT_EQ(all.aborted, 1u);
+  EXPECT_EQ(all.duts, 3u);
+  EXPECT_EQ(all.first_attempts, 3u);
+  EXPECT_EQ(all.first_pass, 1u);
+  EXPECT_NEAR(all.first_pass_yield(), 1.0 / 3.0, 1e-12);
+  EXPECT_DOUBLE_EQ(all.final_yield(), 1.0);
+  EXPECT_DOUBLE_EQ(all.retest_rate(), 2.0 / 5.0);
+  // ST-1: r2, r3, r4, r6; F's last run there is its ERROR.
+  const YieldRow st1 = yield("station", "ST-1", "fat");
+  EXPECT_EQ(st1.runs, 4u);
+  EXPECT_EQ(st1.aborted, 1u);
+  EXPECT_EQ(st1.first_pass, 1u);
+  EXPECT_EQ(st1.final_pass, 2u);
+  EXPECT_DOUBLE_EQ(st1.final_yield(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(st1.retest_rate(), 1.0 / 4.0);
+  // ST-2: only F's retest, so no first attempt to judge a first-pass yield by.
+  const YieldRow st2 = yield("station", "ST-2", "fat");
+  EXPECT_EQ(st2.runs, 1u);
+  EXPECT_EQ(st2.first_attempts, 0u);
+  EXPECT_EQ(st2.final_pass, 1u);
+  EXPECT_DOUBLE_EQ(st2.retest_rate(), 1.0);
+  const YieldRow checkout = yield("all", "all", "checkout");
+  EXPECT_EQ(checkout.runs, 1u);
+  EXPECT_EQ(checkout.first_pass, 1u);
+  EXPECT_EQ(checkout.retests, 0u);
 }
 
 // Capability from 30 first attempts of finished runs: a retest, an ERROR run and an unfinished one

@@ -176,7 +176,7 @@ TEST(ProcedureSync, WithTheSharedDatabaseUnreachableTheFatStillRecordsLocally) {
   EXPECT_THAT(slurp(dir / "out.txt"), HasSubstr("FAT: PASS"));
   EXPECT_THAT(slurp(dir / "err.txt"), HasSubstr("warning: the run is kept in " + local + " but not synced to the shared database"));
   const Result list = run_ldvrig("results list --db " + local, dir);
-  EXPECT_THAT(list.out, ::testing::ContainsRegex("fat-LDV-SIM-0001-[0-9a-f-]+ +fat +LDV-SIM-0001 +sim +simulated "));
+  EXPECT_THAT(list.out, ::testing::ContainsRegex("fat-LDV-SIM-0001-[0-9a-f-]+ +fat +LDV-SIM-0001 +1 +sim +simulated "));
   // A simulated bench's run is the product of no factory: sync leaves it out unless asked.
   Result sync = run_ldvrig("-q results sync --db " + local + " --to '" + db.uri() + "'", dir);
   EXPECT_EQ(sync.exit_code, 0) << sync.err;

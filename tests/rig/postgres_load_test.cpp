@@ -28,6 +28,7 @@ using Clock = std::chrono::steady_clock;
 class TimedStore : public ResultStore {
  public:
   explicit TimedStore(std::unique_ptr<ResultStore> inner) : inner_(std::move(inner)) {}
+  int next_attempt(const std::string& serial, const std::string& kind) override { return inner_->next_attempt(serial, kind); }
   void begin_run(const RunInfo& r) override { inner_->begin_run(r); }
   void add_phase(const std::string& id, const PhaseRecord& p) override {
     const auto t0 = Clock::now();

@@ -29,7 +29,7 @@ std::string summary_text(const RunSummary& r) {
   const RunInfo& i = r.info;
   return i.id + "|" + i.kind + "|" + i.dut_serial + "|" + i.station_id + "|" + i.operator_name + "|" + i.started + "|" + i.software +
          "|" + i.record_path + "|" + i.plan + "|" + i.limits + "|" + i.plan_sha256 + "|" + i.limits_sha256 + "|" +
-         (i.simulated ? "simulated" : "real") + "|" + r.ended + "|" + r.outcome + "|" + r.ended_because;
+         (i.simulated ? "simulated" : "real") + "|" + std::to_string(i.attempt) + "|" + r.ended + "|" + r.outcome + "|" + r.ended_because;
 }
 
 std::string phases_text(ResultStore& store, const std::string& id) {
@@ -68,6 +68,7 @@ TEST(PostgresStore, KeepsWhatTheSqliteStoreKeeps) {
     store->begin_run(open);
     RunInfo error = testing::fat_run_info("fat-ERR", "LDV-ERR", "ST-09", "2026-11-05T11:00:00Z");
     error.operator_name = "op \"quoted\"";
+    error.attempt = store->next_attempt("LDV-ERR", "fat");
     store->begin_run(error);
     store->add_phase("fat-ERR", {"bench_fit", PhaseOutcome::kError, "a", "b", "the LDV went away, \\ and \"so\"",
                                  {{"dtheta1_deg", "deg", "bench_fit", std::nullopt, -1.0, std::nullopt, MeasurementOutcome::kUnset}}});
@@ -81,6 +82,9 @@ TEST(PostgresStore, KeepsWhatTheSqliteStoreKeeps) {
     EXPECT_EQ(phases_text(*pg, pg_runs[i].info.id), phases_text(*lite, lite_runs[i].info.id));
   }
   EXPECT_EQ(phases_text(*pg, "fat-ERR"), phases_text(*lite, "fat-ERR"));
+  EXPECT_EQ(pg->next_attempt("LDV-ERR", "fat"), 2);  // the ERROR was an attempt
+  EXPECT_EQ(lite->next_attempt("LDV-ERR", "fat"), 2);
+  EXPECT_EQ(pg->next_attempt("LDV-ERR", "checkout"), 1);
   EXPECT_THAT(phases_text(*pg, "fat-ERR"), HasSubstr("the LDV went away, \\ and \"so\""));
   for (const RunFilter& f : {RunFilter{pg_runs[3].info.dut_serial, {}, {}, {}, {}, {}, {}}, RunFilter{{}, "ST-02", {}, {}, {}, {}, {}},
                              RunFilter{{}, {}, "FAIL", {}, {}, {}, {}}, RunFilter{{}, {}, {}, "fat", "2026-11-02T01:00", "2026-11-02T03:00:00Z", {}},
@@ -128,8 +132,32 @@ TEST(PostgresStore, StationsConnectingAtOnceMigrateTheDatabaseOnce) {
   for (auto& t : stations) t.join();
   EXPECT_EQ(failed, 0);
   Sql sql(db.uri());
-  EXPECT_EQ(sql.value("SELECT COUNT(*) FROM ldvrig_schema"), "2");  // each migration once
+  EXPECT_EQ(sql.value("SELECT COUNT(*) FROM ldvrig_schema"), "3");  // each migration once
   EXPECT_EQ(sql.value("SELECT COUNT(*) FROM pg_roles WHERE rolname IN ('ldvrig_station', 'ldvrig_reader')"), "2");
+}
+
+// A database of schema 2 (before attempts) is migrated by its owner, its runs numbered in the order
+// they began, an ABORTED run no attempt of its own, with the append-only rule back in force after.
+TEST(PostgresStore, ADatabaseOfSchemaTwoIsMigratedAndItsAttemptsNumbered) {
+  TestDatabase db;
+  {
+    const auto store = open_postgres_store(db.uri());
+    int n = 0;
+    for (const TestOutcome o : {TestOutcome::kFail, TestOutcome::kAborted, TestOutcome::kPass}) {
+      const std::string id = "fat-E-" + std::to_string(++n);
+      store->begin_run(testing::fat_run_info(id, "LDV-E", "ST-01", "2026-11-0" + std::to_string(n) + "T00:00:00Z"));
+      store->end_run(id, o, "2026-11-0" + std::to_string(n) + "T00:05:00Z", "");
+    }
+  }
+  Sql admin(db.uri());  // back to schema 2, as an older ldvrig left it
+  admin.rows("ALTER TABLE runs DROP COLUMN attempt");
+  admin.rows("DELETE FROM ldvrig_schema WHERE version = 3");
+  const auto store = open_postgres_store(db.uri());
+  std::vector<int> attempts;
+  for (const RunSummary& r : store->runs({})) attempts.push_back(r.info.attempt);
+  EXPECT_EQ(attempts, (std::vector<int>{1, 2, 2}));
+  EXPECT_EQ(store->next_attempt("LDV-E", "fat"), 3);
+  EXPECT_THAT(admin.error_of("UPDATE runs SET attempt = 9"), HasSubstr("append-only"));
 }
 
 TEST(PostgresStore, ADatabaseOfANewerLdvrigIsRefusedNamingBothVersions) {
@@ -140,7 +168,7 @@ TEST(PostgresStore, ADatabaseOfANewerLdvrigIsRefusedNamingBothVersions) {
     open_postgres_store(db.uri());
     FAIL() << "opened a database of schema version 7";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("schema version 7, newer than this ldvrig's 2: update ldvrig"));
+    EXPECT_THAT(e.what(), HasSubstr("schema version 7, newer than this ldvrig's 3: update ldvrig"));
   }
 }
 
@@ -185,7 +213,7 @@ TEST(PostgresStore, AStationCannotMigrateAndIsToldWhoCan) {
     open_postgres_store(db.uri(role, "pw-m"));
     FAIL() << "a station's role migrated a database";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("schema version 0 and this ldvrig needs 2: connect once as the database's owner"));
+    EXPECT_THAT(e.what(), HasSubstr("schema version 0 and this ldvrig needs 3: connect once as the database's owner"));
     EXPECT_THAT(e.what(), Not(HasSubstr("pw-m")));
   }
 }
@@ -198,7 +226,9 @@ TEST(ResultSync, IsIdempotentAndNeverSendsAnUnfinishedRun) {
   testing::FleetOptions o;
   o.stations = 1;
   testing::write_station_runs(*local, o, 0, 5);
-  local->begin_run(testing::fat_run_info("fat-RUNNING", "LDV-R", "ST-01", "2026-11-09T00:00:00Z"));
+  RunInfo running = testing::fat_run_info("fat-RUNNING", "LDV-R", "ST-01", "2026-11-09T00:00:00Z");
+  running.attempt = 3;  // as the station numbered it: sync keeps it
+  local->begin_run(running);
   // A simulated bench's run goes only when asked for.
   RunInfo simulated = testing::fat_run_info("fat-SIM", "LDV-SIM-0001", "sim", "2026-11-09T01:00:00Z");
   simulated.simulated = true;
@@ -230,6 +260,7 @@ TEST(ResultSync, IsIdempotentAndNeverSendsAnUnfinishedRun) {
   sync_results(*local, *shared, target, false, third);
   EXPECT_EQ(third.uploaded, 1u);
   EXPECT_EQ(phases_text(*shared, "fat-RUNNING"), phases_text(*local, "fat-RUNNING"));
+  EXPECT_EQ(shared->runs({"LDV-R", {}, {}, {}, {}, {}, {}}).at(0).info.attempt, 3);
   // A sync cut short after the server's commit but before the station's mark: the run is only marked.
   const auto other_station = open_sqlite_store(dir / "other.db");
   const std::vector<std::string> more = testing::write_station_runs(*other_station, o, 1, 2);

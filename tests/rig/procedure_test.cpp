@@ -11,6 +11,7 @@
 #include "../nav/test_util.hpp"
 #include "cli_helpers.hpp"
 #include "command_output.hpp"
+#include "junit_check.hpp"
 
 using namespace ldvrig::test;
 using ::testing::HasSubstr;
@@ -40,9 +41,23 @@ class Procedures : public ::testing::Test {
 TEST_F(Procedures, AGoodDutPassesAndItsRecordDatabaseReportAndCheckoutsHold) {
   const auto fat_dir = scratch_.path() / "fat";
   const Result fat = run_ldvrig("-q fat --sim --sim-dut-dtheta1-deg 0.35 --sim-dut-dtheta2-deg -0.22 --sim-dut-scale 0.0015 --out " +
-                                    fat_dir.string() + " --db " + db().string() + " --operator tester",
+                                    fat_dir.string() + " --db " + db().string() + " --operator tester --junit " + (scratch_.path() / "fat-junit.xml").string(),
                                 scratch_.path());
   const auto record = [&] { return json_at(fat_dir / "record.json"); };
+  {
+    SCOPED_TRACE("the FAT's JUnit file, as a CI server reads it");
+    const auto junit = scratch_.path() / "fat-junit.xml";
+    EXPECT_EQ(junit_schema_problems(junit), "");
+    EXPECT_EQ(junit_xpath(junit, "/testsuite/@name"), "fat LDV-SIM-0001");
+    EXPECT_EQ(junit_xpath(junit, "/testsuite/@hostname"), "sim");
+    EXPECT_EQ(junit_xpath(junit, "/testsuite/@failures") + junit_xpath(junit, "/testsuite/@errors"), "00");
+    EXPECT_EQ(junit_xpath(junit, "count(//testcase)"), std::to_string(record()["measurements"].size() + 2));  // + calibration_file, outcome
+    EXPECT_EQ(junit_xpath(junit, "//testcase[@name='dtheta1_deg']/@classname"), "fat.bench_fit");
+    EXPECT_THAT(junit_xpath(junit, "/testsuite/system-out"), HasSubstr("[[ATTACHMENT|" + (fat_dir / "record.json").string() + "]]"));
+    EXPECT_THAT(junit_xpath(junit, "/testsuite/system-out"), HasSubstr("report: " + (fat_dir / "report.html").string()));
+    EXPECT_THAT(junit_xpath(junit, "/testsuite/system-out"), HasSubstr("[[ATTACHMENT|" + (fat_dir / "calib.json").string() + "]]"));
+    EXPECT_THAT(fat.out, HasSubstr("junit:    " + junit.string()));
+  }
   {
     SCOPED_TRACE("the FAT");
     ASSERT_EQ(fat.exit_code, 0) << fat.out << fat.err;
@@ -52,6 +67,7 @@ TEST_F(Procedures, AGoodDutPassesAndItsRecordDatabaseReportAndCheckoutsHold) {
     EXPECT_EQ(r["outcome"], "PASS");
     EXPECT_EQ(r["dut"]["serial"], "LDV-SIM-0001");
     EXPECT_EQ(r["operator"], "tester");
+    EXPECT_EQ(r["attempt"], 1);  // the DUT's first FAT in this database
     EXPECT_EQ(r["limits"]["sha256"].get<std::string>().size(), 64u);
     // What the run rests on, by content: the plan and the limits as read, the register maps.
     const auto plan_file = std::filesystem::path(LDVRIG_FIXTURE_MAPS_DIR) / ".." / "plans" / "fat.toml";
@@ -176,12 +192,16 @@ TEST_F(Procedures, AGoodDutPassesAndItsRecordDatabaseReportAndCheckoutsHold) {
     EXPECT_FALSE(station.contains("stage"));
     // The probe was knocked: dtheta1 moved by 0.2 deg since the FAT.
     Result knocked = run_ldvrig("-q checkout --sim --sim-dut-dtheta1-deg 0.55 --sim-dut-dtheta2-deg -0.22 --sim-dut-scale 0.0015 --out " +
-                                    (scratch_.path() / "knocked").string() + calib,
+                                    (scratch_.path() / "knocked").string() + calib + " --junit " + (scratch_.path() / "knocked.xml").string(),
                                 scratch_.path());
     EXPECT_EQ(knocked.exit_code, 1) << knocked.out << knocked.err;
+    EXPECT_EQ(junit_schema_problems(scratch_.path() / "knocked.xml"), "");
+    EXPECT_EQ(junit_xpath(scratch_.path() / "knocked.xml", "//testcase[@name='checkout_delta_dtheta1_deg']/failure/@type"), "FAIL");
     EXPECT_THAT(knocked.out, HasSubstr("NO-GO"));
     const nlohmann::json r = json_at(scratch_.path() / "knocked" / "record.json");
     EXPECT_EQ(r["outcome"], "FAIL");
+    EXPECT_EQ(r["attempt"], 3);  // its third checkout: the retests of a unit are counted
+    EXPECT_EQ(junit_xpath(scratch_.path() / "knocked.xml", "//property[@name='attempt']/@value"), "3");
     EXPECT_EQ(measurement(r, "checkout_delta_dtheta1_deg")["outcome"], "FAIL");
     EXPECT_NEAR(measurement(r, "checkout_delta_dtheta1_deg")["value"].get<double>(), 0.2, 0.01);
     // The record keeps the calibration it checked, by content and hash.
@@ -294,9 +314,15 @@ TEST_F(Procedures, ARunWritesOnlyIntoANewOrEmptyFolder) {
 TEST_F(Procedures, ADutBeyondItsDthetaLimitFailsAndTheMeasurementIsNamed) {
   std::filesystem::create_directories(scratch_.path() / "bad");  // an empty folder is a fresh one
   const Result r = run_ldvrig("-q fat --sim --sim-dut-dtheta1-deg 1.4 --plan " + kQuickPlan + " --out " + (scratch_.path() / "bad").string() +
-                                  " --db " + db().string(),
+                                  " --db " + db().string() + " --operator '<op & \"1\">' --junit " + (scratch_.path() / "bad.xml").string(),
                               scratch_.path());
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  const auto junit = scratch_.path() / "bad.xml";
+  EXPECT_EQ(junit_schema_problems(junit), "");
+  EXPECT_EQ(junit_xpath(junit, "//testcase[@name='dtheta1_deg']/failure/@type"), "FAIL");
+  EXPECT_THAT(junit_xpath(junit, "//testcase[@name='dtheta1_deg']/failure/@message"), ::testing::ContainsRegex("dtheta1_deg = 1\\.[34][0-9]* deg, outside its limits \\[-1, 1\\] deg"));
+  EXPECT_EQ(junit_xpath(junit, "//testcase[@name='calibration_file']/skipped/@message"), "the DUT failed: no calibration file is issued");
+  EXPECT_EQ(junit_xpath(junit, "//property[@name='operator']/@value"), "<op & \"1\">");
   EXPECT_THAT(r.out, HasSubstr("FAT: FAIL"));
   const nlohmann::json rec = json_at(scratch_.path() / "bad" / "record.json");
   EXPECT_EQ(rec["outcome"], "FAIL");
@@ -312,10 +338,13 @@ TEST_F(Procedures, AStageFaultMidRunEndsAsErrorWithTheBeltStoppedAndTheFinishedP
   std::ofstream(config) << "[[stage.faults]]\nkind = \"axis_alarm\"\naxis = \"tilt\"\nafter_s = 6.0\n";
   const auto out = scratch_.path() / "fault";
   const Result r = run_ldvrig("-q fat --sim --sim-config " + config.string() + " --plan " + kQuickPlan + " --out " + out.string() +
-                                  " --db " + db().string(),
+                                  " --db " + db().string() + " --junit " + (out / "junit.xml").string(),
                               scratch_.path());
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("FAT: ERROR"));
+  EXPECT_EQ(junit_schema_problems(out / "junit.xml"), "");
+  EXPECT_EQ(junit_xpath(out / "junit.xml", "//testcase[@name='outcome']/error/@type"), "ERROR");
+  EXPECT_THAT(junit_xpath(out / "junit.xml", "//testcase[@name!='outcome']/error/@message"), HasSubstr("drive alarm"));
   const nlohmann::json rec = json_at(out / "record.json");
   EXPECT_EQ(rec["outcome"], "ERROR");
   EXPECT_THAT(rec["ended_because"].get<std::string>(), HasSubstr("drive alarm"));
@@ -332,7 +361,8 @@ TEST_F(Procedures, AStageFaultMidRunEndsAsErrorWithTheBeltStoppedAndTheFinishedP
 
 TEST_F(Procedures, SigintEndsTheRunAsAbortedWithTheBeltStoppedAndTheFinishedPhasesKept) {
   const auto out = scratch_.path() / "aborted";
-  Spawned fat("-q fat --sim --plan " + kQuickPlan + " --out " + out.string() + " --db " + db().string(), scratch_.path());
+  Spawned fat("-q fat --sim --plan " + kQuickPlan + " --out " + out.string() + " --db " + db().string() + " --junit " + (scratch_.path() / "aborted.xml").string(),
+              scratch_.path());
   ASSERT_TRUE(eventually(
       [&] {
         if (!std::filesystem::exists(out / "record.json")) return false;
@@ -348,14 +378,21 @@ TEST_F(Procedures, SigintEndsTheRunAsAbortedWithTheBeltStoppedAndTheFinishedPhas
   const nlohmann::json rec = json_at(out / "record.json");
   EXPECT_EQ(rec["outcome"], "ABORTED");
   EXPECT_LT(std::abs(rec["bench_at_end"]["belt_mps"].get<double>()), 0.005);
+  const auto junit = scratch_.path() / "aborted.xml";
+  EXPECT_EQ(junit_schema_problems(junit), "");
+  EXPECT_EQ(junit_xpath(junit, "//testcase[@name='outcome']/error/@type"), "ABORTED");
+  EXPECT_EQ(junit_xpath(junit, "//testcase[@name!='outcome']/error/@type"), "ABORTED");  // the phase it interrupted
   Result list = run_ldvrig("results list --json --outcome ABORTED --db " + db().string(), scratch_.path());
   EXPECT_EQ(nlohmann::json::parse(list.out).size(), 1u);
 }
 
 TEST_F(Procedures, ARunPastItsTimeLimitEndsAsTimeoutWithTheBenchAtRest) {
   const auto out = scratch_.path() / "late";
-  const Result r = run_ldvrig("-q fat --sim --plan " + kQuickPlan + " --time-limit-s 4 --out " + out.string() + " --db " + db().string(),
+  const Result r = run_ldvrig("-q fat --sim --plan " + kQuickPlan + " --time-limit-s 4 --out " + out.string() + " --db " + db().string() +
+                                  " --junit " + (scratch_.path() / "late.xml").string(),
                               scratch_.path());
+  EXPECT_EQ(junit_schema_problems(scratch_.path() / "late.xml"), "");
+  EXPECT_EQ(junit_xpath(scratch_.path() / "late.xml", "//testcase[@name='outcome']/error/@type"), "TIMEOUT");
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("FAT: TIMEOUT (the procedure ran past its time limit of 4 s"));
   const nlohmann::json rec = json_at(out / "record.json");

@@ -85,7 +85,7 @@ TEST(SqliteResultStore, EightStationsAtOnceOnAFreshDatabaseAllLand) {
 // A station's database as ldvrig wrote it at schema 4 (before the hashes and the simulated mark):
 // opened, it is migrated in place; its runs of the simulated bench's station ids are marked
 // simulated, the others real, and none has a hash; a new run keeps both.
-TEST(SqliteResultStore, ADatabaseOfSchemaFourIsMigratedAndItsSimulatedRunsMarked) {
+TEST(SqliteResultStore, ADatabaseOfSchemaFourIsMigratedItsSimulatedRunsMarkedAndItsAttemptsNumbered) {
   const std::filesystem::path file = std::filesystem::temp_directory_path() / ("ldvrig-v4-" + std::to_string(getpid()) + ".db");
   std::filesystem::remove(file);
   sqlite3* db = nullptr;
@@ -102,8 +102,12 @@ TEST(SqliteResultStore, ADatabaseOfSchemaFourIsMigratedAndItsSimulatedRunsMarked
       " PRIMARY KEY (run_id, target));"
       "INSERT INTO runs VALUES ('fat-a', 'fat', 'LDV-A', 'sim', 'op', '2026-11-01T00:00:00Z', '2026-11-01T00:05:00Z', 'PASS', '{}', '',"
       " NULL, 'fat 1.2', 'l 1');"
-      "INSERT INTO runs VALUES ('fat-b', 'fat', 'LDV-B', 'ST-1', 'op', '2026-11-01T01:00:00Z', '2026-11-01T01:05:00Z', 'PASS', '{}', '',"
+      "INSERT INTO runs VALUES ('fat-b', 'fat', 'LDV-B', 'ST-1', 'op', '2026-11-01T01:00:00Z', '2026-11-01T01:05:00Z', 'FAIL', '{}', '',"
       " NULL, 'fat 1.2', 'l 1');"
+      "INSERT INTO runs VALUES ('fat-b2', 'fat', 'LDV-B', 'ST-1', 'op', '2026-11-01T02:00:00Z', '2026-11-01T02:05:00Z', 'ABORTED', '{}',"
+      " '', NULL, 'fat 1.2', 'l 1');"
+      "INSERT INTO runs VALUES ('fat-b3', 'fat', 'LDV-B', 'ST-1', 'op', '2026-11-01T02:00:00Z', '2026-11-01T02:15:00Z', 'PASS', '{}',"
+      " '', NULL, 'fat 1.2', 'l 1');"
       "PRAGMA user_version = 4;";
   ASSERT_EQ(sqlite3_exec(db, v4, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
   sqlite3_close(db);
@@ -115,16 +119,25 @@ TEST(SqliteResultStore, ADatabaseOfSchemaFourIsMigratedAndItsSimulatedRunsMarked
   now.limits_sha256 = std::string(64, 'd');
   store->begin_run(now);
   const std::vector<RunSummary> runs = store->runs({});
-  ASSERT_EQ(runs.size(), 3u);
+  ASSERT_EQ(runs.size(), 5u);
   EXPECT_TRUE(runs[0].info.simulated);
   EXPECT_FALSE(runs[1].info.simulated);
   EXPECT_EQ(runs[1].info.plan_sha256, "");
-  EXPECT_EQ(runs[1].outcome, "PASS");
-  EXPECT_EQ(runs[2].info.plan_sha256, now.plan_sha256);
-  EXPECT_EQ(runs[2].info.limits_sha256, now.limits_sha256);
+  EXPECT_EQ(runs[1].outcome, "FAIL");
+  EXPECT_EQ(runs[4].info.plan_sha256, now.plan_sha256);
+  EXPECT_EQ(runs[4].info.limits_sha256, now.limits_sha256);
+  // Schema 6 numbered the attempts there were: LDV-B's FAIL, its ABORTED run (no attempt of its own)
+  // and the PASS of the same second after it (the id breaks the tie).
+  EXPECT_EQ(runs[0].info.attempt, 1);
+  EXPECT_EQ(runs[1].info.attempt, 1);
+  EXPECT_EQ(runs[2].info.attempt, 2);
+  EXPECT_EQ(runs[3].info.attempt, 2);
+  EXPECT_EQ(runs[3].info.id, "fat-b3");
+  EXPECT_EQ(store->next_attempt("LDV-B", "fat"), 3);
+  EXPECT_EQ(store->next_attempt("LDV-B", "checkout"), 1);
   RunFilter real;
   real.simulated = false;
-  EXPECT_EQ(store->runs(real).size(), 2u);
+  EXPECT_EQ(store->runs(real).size(), 4u);
   std::filesystem::remove(file);
 }
 

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <set>
 #include <thread>
 
+#include "../rig/junit_check.hpp"
 #include "served_station.hpp"
 
 namespace ldvrig::test {
@@ -32,6 +34,16 @@ class StationApi : public ::testing::Test {
   }
   void TearDown() override {
     if (!HasFailure()) std::filesystem::remove_all(dir_);
+  }
+  // Aborts the run over the API and follows its events to its end, which must be ABORTED.
+  static std::vector<StreamEvent> aborted(const ServedStation& station, const std::string& id,
+                                          std::future<std::vector<StreamEvent>>& followed) {
+    const httplib::Result answer = station.post("/api/runs/" + id + "/abort", "{}");
+    EXPECT_TRUE(answer && answer->status == 202) << (answer ? answer->body : "no answer");
+    std::vector<StreamEvent> events = followed.get();
+    EXPECT_TRUE(!events.empty() && events.back().type == "run_ended" && events.back().data["outcome"] == "ABORTED")
+        << (events.empty() ? "no events" : events.back().data.dump());
+    return events;
   }
   std::string sim_args(const std::string& more = "") const {
     return "--sim --listen 127.0.0.1:0 --runs-dir " + (dir_ / "runs").string() + " --db " + (dir_ / "results.db").string() +
@@ -155,6 +167,12 @@ TEST_F(StationApi, AFatAndThenACheckoutStartedOverTheApiRunToPassAndEveryEndpoin
   EXPECT_EQ(report->status, 200);
   EXPECT_EQ(report->get_header_value("Content-Type"), "text/html; charset=utf-8");
   EXPECT_NE(report->body.find("fat of LDV LDV-SIM-0001"), std::string::npos);
+  // Its JUnit file beside the record, for a CI job that drives the station over the API.
+  EXPECT_EQ(ldvrig::test::junit_schema_problems(dir_ / "runs" / id / "junit.xml"), "");
+  EXPECT_EQ(ldvrig::test::junit_xpath(dir_ / "runs" / id / "junit.xml", "/testsuite/@failures"), "0");
+  const httplib::Result junit = station.get("/runs/" + id + "/junit.xml");
+  ASSERT_TRUE(junit);
+  EXPECT_EQ(junit->status, 200);
   const httplib::Result calib = station.get("/runs/" + id + "/calib.json");
   ASSERT_TRUE(calib);
   EXPECT_EQ(calib->status, 200);
@@ -450,6 +468,56 @@ TEST_F(StationApi, PathsUnderRunsCannotLeaveTheRunsFolder) {
   EXPECT_EQ(station.stop(), 3);
 }
 
+// serve --wait-for-bench: a run waits while another session holds the bench (here flock(1) holding
+// the lock of its stage's address), and says so; an abort while it waits ends it ABORTED, its place
+// in the queue given up, its JUnit file written.
+TEST_F(StationApi, ARunWaitsForABenchThatAnotherSessionHoldsAndAnAbortEndsTheWait) {
+  ServedStation station(dir_, sim_args("--wait-for-bench 10min"));
+  ASSERT_GT(station.port, 0) << slurp(dir_ / "bg-err.txt");
+  std::string stage;
+  nlohmann::json devices;
+  ASSERT_TRUE(eventually(  // the first GET reads the whole bench: on a loaded machine it may outlast the client's timeout
+      [&] {
+        devices = body_of(station.get("/api/station")).value("devices", nlohmann::json::array());
+        for (const auto& d : devices)
+          if (d["section"] == "stage") stage = d["where"].get<std::string>();
+        return !stage.empty();
+      },
+      std::chrono::seconds(60)))
+      << devices.dump();
+  std::replace(stage.begin(), stage.end(), ':', '_');
+  const std::string lock = "/run/lock/ldvrig-tcp_" + stage + "_unit1.lock";
+  const pid_t holder = fork();
+  if (holder == 0) {  // a process group of its own (flock and its sleep), away from the test's output
+    setpgid(0, 0);
+    if (freopen("/dev/null", "w", stdout) == nullptr || freopen("/dev/null", "w", stderr) == nullptr) _exit(126);
+    execlp("flock", "flock", lock.c_str(), "sleep", "600", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  setpgid(holder, holder);  // also here: the group exists before anything may kill it
+  struct GroupKilledAtEnd {
+    pid_t group;
+    ~GroupKilledAtEnd() {
+      kill(-group, SIGKILL);
+      waitpid(group, nullptr, 0);
+    }
+  } const holder_ends{holder};
+  ASSERT_TRUE(eventually([&] { return ldvrig::test::output_of("cat /proc/locks").find(" FLOCK ") != std::string::npos &&
+                                      std::filesystem::exists(lock); }, std::chrono::seconds(30)));
+  auto followed = follow_events_from_now(station.port, "run_ended");
+  const std::string id = body_of(station.post("/api/runs", start_body()))["id"];
+  ASSERT_FALSE(id.empty());
+  ASSERT_TRUE(eventually([&] { return slurp(dir_ / "bg-err.txt").find("waiting for the bench (up to 600 s)") != std::string::npos; },
+                         std::chrono::seconds(60)));
+  const std::vector<StreamEvent> events = aborted(station, id, followed);
+  ASSERT_FALSE(events.empty());
+  bool said = false;
+  for (const auto& e : events)
+    said = said || (e.type == "progress" && e.data.value("doing", "").find("waiting for the bench") != std::string::npos);
+  EXPECT_TRUE(said) << "the page was not told whom the run waits for";
+  EXPECT_EQ(ldvrig::test::junit_xpath(dir_ / "runs" / id / "junit.xml", "//testcase/error/@type"), "ABORTED");
+}
+
 TEST_F(StationApi, AbortEndsTheRunAbortedWithTheBenchAtRestAndSigtermAbortsTheNextThenExits3) {
   ServedStation station(dir_, sim_args());
   ASSERT_GT(station.port, 0) << slurp(dir_ / "bg-err.txt");
@@ -462,12 +530,8 @@ TEST_F(StationApi, AbortEndsTheRunAbortedWithTheBenchAtRestAndSigtermAbortsTheNe
         return r.contains("phases") && r["phases"].size() >= 4;  // into speed linearity: the belt moves
       },
       std::chrono::seconds(120)));
-  const httplib::Result aborted = station.post("/api/runs/" + id + "/abort", "{}");
-  ASSERT_TRUE(aborted);
-  EXPECT_EQ(aborted->status, 202) << aborted->body;
-  const std::vector<StreamEvent> events = followed.get();
-  ASSERT_EQ(events.back().type, "run_ended");
-  EXPECT_EQ(events.back().data["outcome"], "ABORTED");
+  const std::vector<StreamEvent> events = aborted(station, id, followed);
+  ASSERT_FALSE(events.empty());
   EXPECT_THAT(events.back().data["why"].get<std::string>(), HasSubstr("aborted from the station"));
   EXPECT_LT(std::abs(events.back().data["bench_at_end"]["belt_mps"].get<double>()), 0.005);
   const nlohmann::json record = body_of(station.get("/api/runs/" + id));
@@ -489,6 +553,7 @@ TEST_F(StationApi, AbortEndsTheRunAbortedWithTheBenchAtRestAndSigtermAbortsTheNe
   const nlohmann::json last = json_at(dir_ / "runs" / next / "record.json");
   EXPECT_EQ(last["outcome"], "ABORTED");
   EXPECT_THAT(last["ended_because"].get<std::string>(), HasSubstr("SIGTERM"));
+  EXPECT_EQ(ldvrig::test::junit_xpath(dir_ / "runs" / next / "junit.xml", "//testcase[@name='outcome']/error/@type"), "ABORTED");
   EXPECT_LT(std::abs(last["bench_at_end"]["belt_mps"].get<double>()), 0.005);
   EXPECT_THAT(slurp(dir_ / "bg-out.txt"), HasSubstr("stopped by SIGTERM"));
 }

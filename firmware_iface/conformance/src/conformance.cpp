@@ -110,7 +110,10 @@ class Suite {
 
  private:
   // The verdicts so far: a rule looked at and what broke it.
-  void looked_at(std::string_view id) { looked_.emplace(rule(id).id); }  // rule(): an id of the table, or it throws
+  void looked_at(std::string_view id) {
+    looked_.emplace(rule(id).id);  // rule(): an id of the table, or it throws
+    phase_of_.emplace(std::string(id), phase_);  // the phase that first looked at it
+  }
   void fails(std::string_view id, const std::string& what) {
     looked_at(id);
     failures_[std::string(id)].push_back(what);
@@ -119,8 +122,16 @@ class Suite {
     looked_at(id);
     if (!ok) fails(id, what);
   }
+  // The suite's progress, and the phase it begins (its time ends where the next begins).
   void step(double fraction, std::string_view phase) {
+    end_phase();
+    phase_ = phase;
+    phase_began_ = monotonic_seconds();
     if (progress_) progress_(fraction, phase);
+  }
+  void end_phase() {
+    if (!phase_.empty()) phase_seconds_.emplace_back(phase_, monotonic_seconds() - phase_began_);
+    phase_.clear();
   }
 
   ControlResult in(std::uint8_t request, std::uint16_t length) { return probe_.control(kIn, request, 0, 0, length); }
@@ -149,6 +160,10 @@ class Suite {
   std::set<std::string, std::less<>> looked_;
   std::map<std::string, std::vector<std::string>, std::less<>> failures_;
   std::map<std::string, std::string, std::less<>> not_run_;  // why a rule could not be looked at
+  std::map<std::string, std::string, std::less<>> phase_of_;
+  std::string phase_;
+  double phase_began_ = 0.0;
+  std::vector<std::pair<std::string, double>> phase_seconds_;
   std::string serial_;
   std::uint8_t major_ = 0, minor_ = 0;
   std::uint32_t max_rate_ = 0, resolution_ = 0, original_rate_ = 0;
@@ -529,9 +544,12 @@ ConformanceReport Suite::run() {
     }
   } catch (const fw::UsbError&) {
   }
-  step(1.0, "done");
+  end_phase();
+  if (progress_) progress_(1.0, "done");
+  report.phase_seconds = phase_seconds_;
   for (const Rule& r : rules()) {
-    RuleResult result{&r, Verdict::kNotRun, ""};
+    RuleResult result{&r, Verdict::kNotRun, "", ""};
+    if (auto p = phase_of_.find(r.id); p != phase_of_.end()) result.phase = p->second;
     if (auto f = failures_.find(r.id); f != failures_.end()) {
       result.verdict = Verdict::kFail;
       for (const std::string& w : f->second) result.detail += (result.detail.empty() ? "" : "; ") + w;

@@ -19,11 +19,23 @@ std::vector<LinkConfig> locked_links(const StationConfig& c, SessionMode mode) {
     if (mode != SessionMode::kReadOnly || d->link.transport == LinkConfig::Transport::kRtu) links.push_back(d->link);
   return links;
 }
+
+// A controller waits as it was asked to, in the queue; a stop and a reader never queue (a stop must
+// not wait behind waiters, and a reader does not wait at all).
+BenchWait wait_of(SessionMode mode, BenchWait wait) {
+  if (mode != SessionMode::kControl) {
+    wait = BenchWait{};
+    wait.queue = BenchWait::Queue::kBypass;
+  }
+  return wait;
+}
 }  // namespace
 
-BenchSession::BenchSession(const StationConfig& c, SessionMode mode)
+BenchSession::BenchSession(const StationConfig& c, SessionMode mode, const BenchWait& wait)
     : mode_(mode),
-      lock_(locked_links(c, mode).empty() ? nullptr : std::make_unique<BenchLock>(locked_links(c, mode), c.lock_dir, this_command_line())),
+      lock_(locked_links(c, mode).empty()
+                ? nullptr
+                : std::make_unique<BenchLock>(locked_links(c, mode), c.lock_dir, this_command_line(), wait_of(mode, wait))),
       config_(c), uncaught_at_start_(std::uncaught_exceptions()) {
   for (const DeviceConfig* d : config_.devices()) {
     std::shared_ptr<ModbusLine> shared;

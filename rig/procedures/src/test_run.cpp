@@ -4,6 +4,7 @@
 #include <chrono>
 #include <ctime>
 
+#include "ldvrig/base/utc_now.hpp"
 #include "ldvrig/rig/files/json_file.hpp"
 #include "ldvrig/rig/files/sha256_file.hpp"
 #include "ldvrig/rig/records/run_id.hpp"
@@ -11,6 +12,10 @@
 namespace ldvrig::rig {
 
 namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 
 nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
@@ -26,14 +31,7 @@ nlohmann::json measurement_json(const Measurement& m) {
           {"low", optional_json(m.low)}, {"high", optional_json(m.high)}, {"outcome", to_string(m.outcome)}};
 }
 
-std::string utc_now() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
+std::string utc_now() { return base::utc_now_text(); }
 
 void Phase::measure(const std::string& name, double value) {
   const Limit& l = limits_.at(name);
@@ -47,7 +45,7 @@ void Phase::measure(const std::string& name, double value) {
 
 TestRun::TestRun(std::string kind, Traceability trace, const TestLimits& limits, std::vector<std::string> judged, ResultStore& store,
                  std::filesystem::path out_dir)
-    : limits_(limits), judged_(std::move(judged)), store_(store), out_dir_(std::move(out_dir)) {
+    : began_(std::chrono::steady_clock::now()), limits_(limits), judged_(std::move(judged)), store_(store), out_dir_(std::move(out_dir)) {
   std::filesystem::create_directories(out_dir_);
   info_.kind = kind;
   info_.dut_serial = trace.dut_serial;
@@ -62,11 +60,13 @@ TestRun::TestRun(std::string kind, Traceability trace, const TestLimits& limits,
   info_.plan_sha256 = trace.plan_file.is_object() ? trace.plan_file.value("sha256", "") : "";  // none without a plan file
   info_.limits_sha256 = limits.sha256;
   info_.simulated = trace.simulated;
+  info_.attempt = store_.next_attempt(info_.dut_serial, kind);
   record_ = {{"format", "ldvrig-test-record"},
              {"format_version", 1},
              {"id", info_.id},
              {"kind", kind},
              {"simulated", trace.simulated},
+             {"attempt", info_.attempt},
              {"outcome", nullptr},
              {"dut", {{"serial", trace.dut_serial}, {"firmware", trace.dut_firmware}, {"identity", trace.dut}}},
              {"station", {{"id", trace.station_id}, {"configuration", trace.station}}},
@@ -96,6 +96,7 @@ void TestRun::phase(const std::string& name, const std::function<void(Phase&)>& 
   PhaseRecord rec;
   rec.name = name;
   rec.started = utc_now();
+  const auto began = std::chrono::steady_clock::now();
   emit({{"type", "phase_started"}, {"name", name}, {"started", rec.started}});
   Phase p(name, limits_, events_);
   std::exception_ptr error;
@@ -109,16 +110,16 @@ void TestRun::phase(const std::string& name, const std::function<void(Phase&)>& 
   }
   rec.ended = utc_now();
   rec.measurements = p.measurements();
-  record_phase(rec, p.data());
+  record_phase(rec, p.data(), seconds_since(began));
   if (error) std::rethrow_exception(error);
 }
 
 void TestRun::skip(const std::string& name, const std::string& reason) {
-  record_phase({name, PhaseOutcome::kSkip, utc_now(), utc_now(), reason, {}}, nlohmann::json::object());
+  record_phase({name, PhaseOutcome::kSkip, utc_now(), utc_now(), reason, {}}, nlohmann::json::object(), 0.0);
 }
 
 // Into the record, the store and the event stream, in that order.
-void TestRun::record_phase(const PhaseRecord& rec, const nlohmann::json& data) {
+void TestRun::record_phase(const PhaseRecord& rec, const nlohmann::json& data, double duration_s) {
   outcomes_.push_back(rec.outcome);
   nlohmann::json ms = nlohmann::json::array();
   for (const Measurement& m : rec.measurements) {
@@ -128,7 +129,7 @@ void TestRun::record_phase(const PhaseRecord& rec, const nlohmann::json& data) {
   }
   const nlohmann::json error = rec.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(rec.error);
   record_["phases"].push_back({{"name", rec.name}, {"outcome", to_string(rec.outcome)}, {"started", rec.started}, {"ended", rec.ended},
-                               {"error", error}, {"measurements", ms}, {"data", data}});
+                               {"duration_s", duration_s}, {"error", error}, {"measurements", ms}, {"data", data}});
   store_.add_phase(info_.id, rec);
   write_record();
   emit({{"type", "phase_ended"}, {"name", rec.name}, {"outcome", to_string(rec.outcome)}, {"ended", rec.ended}, {"error", error}});
@@ -151,7 +152,7 @@ void TestRun::record_unset_measurements() {
   }
   rec.error = std::to_string(rec.measurements.size()) + " judged measurement" + (rec.measurements.size() == 1 ? " was" : "s were") +
               " never taken: UNSET, which fails the run";
-  record_phase(rec, nlohmann::json::object());
+  record_phase(rec, nlohmann::json::object(), 0.0);
 }
 
 bool TestRun::any_phase_failed() const {
@@ -195,6 +196,7 @@ TestOutcome TestRun::finish(std::optional<TestOutcome> ended_by, std::string& wh
   const std::string ended = utc_now();
   record_["outcome"] = to_string(outcome);
   record_["ended"] = ended;
+  record_["duration_s"] = seconds_since(began_);
   if (!why.empty()) record_["ended_because"] = why;
   // The database row is ended whatever happens to the record: a run is never left "(unfinished)"
   // because its disk filled.

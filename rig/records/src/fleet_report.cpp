@@ -129,11 +129,15 @@ std::string yield_table(const FleetStats& stats) {
   std::string rows;
   for (const YieldRow& y : stats.yields)
     rows += fmt::format("<tr class=\"yield {}\"><td>{}</td><td>{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>"
-                        "<td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
-                        y.first_pass < y.duts ? "below" : "", markup_escape(y.by), markup_escape(y.key), markup_escape(y.kind), y.runs,
-                        y.duts, pct(y.first_pass_yield()), pct(y.final_yield()));
-  return "<table id=\"yields\"><tr><th>by</th><th></th><th>procedure</th><th>runs</th><th>DUTs</th><th>first-pass yield</th>"
-         "<th>final yield</th></tr>" + rows + "</table>";
+                        "<td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
+                        y.first_pass < y.first_attempts ? "below" : "", markup_escape(y.by), markup_escape(y.key), markup_escape(y.kind),
+                        y.runs, y.aborted, y.duts, y.first_attempts ? pct(y.first_pass_yield()) : "-", pct(y.final_yield()),
+                        pct(y.retest_rate()));
+  return "<table id=\"yields\"><tr><th>by</th><th></th><th>procedure</th><th>runs</th><th>aborted</th><th>DUTs</th><th>first-pass yield</th>"
+         "<th>final yield</th><th>retest rate</th></tr>" + rows + "</table>"
+         "<p class=\"note\">ABORTED runs are left out of the yields; ERROR and TIMEOUT count as not passed. First-pass yield: of the DUTs "
+         "whose first attempt is in the group, those it passed; final yield: of the DUTs tested in the group, those whose last run in it "
+         "passed; retest rate: of the group's runs, those that were a later attempt.</p>";
 }
 
 std::string comparison_table(const std::vector<StationComparison>& stations, const std::string& measurement, const std::string& unit,

@@ -73,25 +73,45 @@ std::set<const FleetRun*> first_attempts_of(const std::vector<FleetRun>& runs) {
   return first;
 }
 
+// Each run's attempt: as the database numbered it, else its place among the DUT's runs of the kind
+// that were not ABORTED (runs oldest first).
+std::map<const FleetRun*, int> attempts_of(const std::vector<FleetRun>& runs) {
+  std::map<std::pair<std::string, std::string>, int> seen;  // (serial, kind): runs counted
+  std::map<const FleetRun*, int> attempt;
+  for (const FleetRun& r : runs) {
+    int& n = seen[{r.run.info.dut_serial, r.run.info.kind}];
+    attempt[&r] = r.run.info.attempt > 0 ? r.run.info.attempt : n + 1;
+    if (r.run.outcome != "ABORTED") ++n;
+  }
+  return attempt;
+}
+
 // The yield rows of one grouping: key_of gives a run's group.
 template <class KeyOf>
-void add_yields(const std::string& by, const std::vector<FleetRun>& runs, KeyOf key_of, std::vector<YieldRow>& out) {
+void add_yields(const std::string& by, const std::vector<FleetRun>& runs, const std::map<const FleetRun*, int>& attempts, KeyOf key_of,
+                std::vector<YieldRow>& out) {
   std::map<std::pair<std::string, std::string>, std::vector<const FleetRun*>> groups;  // (key, kind): runs, oldest first
   for (const FleetRun& r : runs) groups[{key_of(r), r.run.info.kind}].push_back(&r);
   for (const auto& [key, members] : groups) {
     YieldRow row{by, key.first, key.second};
-    row.runs = members.size();
-    std::map<std::string, std::pair<bool, bool>> by_dut;  // serial: (first passed, last passed)
+    std::map<std::string, bool> last_passed;       // serial: its last judged run in the group passed
+    std::map<std::string, bool> first_attempt;     // serial: its attempt 1 in the group passed
     for (const FleetRun* r : members) {
+      if (r->run.outcome == "ABORTED") {
+        ++row.aborted;
+        continue;
+      }
+      ++row.runs;
       const bool pass = r->run.outcome == "PASS";
-      const auto [it, first] = by_dut.try_emplace(r->run.info.dut_serial, pass, pass);
-      if (!first) it->second.second = pass;
+      const int attempt = attempts.at(r);
+      last_passed[r->run.info.dut_serial] = pass;
+      if (attempt == 1) first_attempt.try_emplace(r->run.info.dut_serial, pass);
+      if (attempt > 1) ++row.retests;
     }
-    row.duts = by_dut.size();
-    for (const auto& [serial, passes] : by_dut) {
-      row.first_pass += passes.first ? 1 : 0;
-      row.final_pass += passes.second ? 1 : 0;
-    }
+    row.duts = last_passed.size();
+    row.first_attempts = first_attempt.size();
+    for (const auto& [serial, pass] : first_attempt) row.first_pass += pass ? 1 : 0;
+    for (const auto& [serial, pass] : last_passed) row.final_pass += pass ? 1 : 0;
     out.push_back(row);
   }
 }
@@ -128,10 +148,11 @@ FleetStats fleet_stats(const std::vector<FleetRun>& runs) {
   const std::set<const FleetRun*> first_attempts = first_attempts_of(runs);
   for (const auto& [name, taken] : by_name) s.measurements.push_back(stats_of(name, taken, first_attempts));
 
-  add_yields("all", runs, [](const FleetRun&) { return std::string("all"); }, s.yields);
-  add_yields("station", runs, [](const FleetRun& r) { return r.run.info.station_id; }, s.yields);
-  add_yields("plan", runs, [](const FleetRun& r) { return versioned_label(r.run.info.plan, r.run.info.plan_sha256); }, s.yields);
-  add_yields("limits", runs, [](const FleetRun& r) { return versioned_label(r.run.info.limits, r.run.info.limits_sha256); }, s.yields);
+  const std::map<const FleetRun*, int> attempts = attempts_of(runs);
+  add_yields("all", runs, attempts, [](const FleetRun&) { return std::string("all"); }, s.yields);
+  add_yields("station", runs, attempts, [](const FleetRun& r) { return r.run.info.station_id; }, s.yields);
+  add_yields("plan", runs, attempts, [](const FleetRun& r) { return versioned_label(r.run.info.plan, r.run.info.plan_sha256); }, s.yields);
+  add_yields("limits", runs, attempts, [](const FleetRun& r) { return versioned_label(r.run.info.limits, r.run.info.limits_sha256); }, s.yields);
 
   for (const FleetRun& r : runs) {
     if (r.run.outcome == "PASS") continue;

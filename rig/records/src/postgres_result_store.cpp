@@ -21,7 +21,7 @@ namespace ldvrig::rig {
 
 namespace {
 
-constexpr std::array<const char*, 2> kMigrations{
+constexpr std::array<const char*, 3> kMigrations{
     // 1: runs, their ends, phases, measurements, the sync log; the roles of stations and readers.
     R"sql(
 CREATE TABLE runs (id text PRIMARY KEY, kind text NOT NULL, dut_serial text NOT NULL, station_id text NOT NULL,
@@ -69,6 +69,15 @@ ALTER TABLE runs DISABLE TRIGGER runs_append_only;
 UPDATE runs SET simulated = true WHERE station_id IN ('sim', 'sim-bench');
 ALTER TABLE runs ENABLE TRIGGER runs_append_only;
 )sql",
+    // 3: each run's attempt (RunInfo::attempt), the runs already there numbered in the order they
+    // began, with the append-only trigger held off as in 2.
+    R"sql(
+ALTER TABLE runs ADD COLUMN attempt integer;
+ALTER TABLE runs DISABLE TRIGGER runs_append_only;
+UPDATE runs r SET attempt = 1 + (SELECT COUNT(*) FROM runs e LEFT JOIN run_ends x ON x.run_id = e.id
+  WHERE e.dut_serial = r.dut_serial AND e.kind = r.kind AND (e.started, e.id) < (r.started, r.id) AND COALESCE(x.outcome, '') <> 'ABORTED');
+ALTER TABLE runs ENABLE TRIGGER runs_append_only;
+)sql",
 };
 
 constexpr long long kMigrationLock = 0x6c64767269670001;  // "ldvrig" and 1: pg_advisory_xact_lock's key
@@ -77,7 +86,7 @@ using Result = std::unique_ptr<PGresult, decltype(&PQclear)>;
 
 constexpr const char* kInsertRun =
     "INSERT INTO runs (id, kind, dut_serial, station_id, operator, started, software, record_path, plan, limits, plan_sha256,"
-    " limits_sha256, simulated) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13)";
+    " limits_sha256, simulated, attempt) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14)";
 
 // A parameter: text, or SQL NULL.
 using Param = std::optional<std::string>;
@@ -106,6 +115,13 @@ class PostgresResultStore : public ResultStore {
   ~PostgresResultStore() override { PQfinish(conn_); }
   PostgresResultStore(const PostgresResultStore&) = delete;
   PostgresResultStore& operator=(const PostgresResultStore&) = delete;
+
+  int next_attempt(const std::string& dut_serial, const std::string& kind) override {
+    const Result r = query("SELECT 1 + COUNT(*) FROM runs r LEFT JOIN run_ends e ON e.run_id = r.id"
+                           " WHERE r.dut_serial = $1 AND r.kind = $2 AND COALESCE(e.outcome, '') <> 'ABORTED'",
+                           {dut_serial, kind});
+    return std::stoi(PQgetvalue(r.get(), 0, 0));
+  }
 
   void begin_run(const RunInfo& r) override { insert_run(r); }
 
@@ -142,7 +158,7 @@ class PostgresResultStore : public ResultStore {
     const Result r = query(
         "SELECT r.id, r.kind, r.dut_serial, r.station_id, r.operator, r.started, r.software, r.record_path, e.ended, e.outcome,"
         " e.ended_because, r.plan, r.limits, (SELECT string_agg(target, chr(31) ORDER BY target) FROM sync_log s WHERE s.run_id = r.id),"
-        " r.plan_sha256, r.limits_sha256, r.simulated"
+        " r.plan_sha256, r.limits_sha256, r.simulated, r.attempt"
         " FROM runs r LEFT JOIN run_ends e ON e.run_id = r.id"
         " WHERE ($1::text IS NULL OR r.dut_serial = $1) AND ($2::text IS NULL OR r.station_id = $2)"
         " AND ($3::text IS NULL OR e.outcome = $3) AND ($4::text IS NULL OR r.kind = $4)"
@@ -153,7 +169,7 @@ class PostgresResultStore : public ResultStore {
     for (int i = 0, n = PQntuples(r.get()); i < n; ++i) {
       const auto t = [&](int c) { return std::string(PQgetvalue(r.get(), i, c)); };
       RunSummary s;
-      s.info = {t(0), t(1), t(2), t(3), t(4), t(5), t(6), t(7), t(11), t(12), t(14), t(15), t(16) == "t"};
+      s.info = {t(0), t(1), t(2), t(3), t(4), t(5), t(6), t(7), t(11), t(12), t(14), t(15), t(16) == "t", t(17).empty() ? 0 : std::stoi(t(17))};
       s.ended = t(8);
       s.outcome = t(9);
       s.ended_because = t(10);
@@ -187,7 +203,8 @@ class PostgresResultStore : public ResultStore {
  private:
   static std::vector<Param> run_params(const RunInfo& r) {
     return {r.id,   r.kind,  r.dut_serial,  r.station_id,    r.operator_name, r.started, r.software, r.record_path,
-            r.plan, r.limits, text_or_null(r.plan_sha256), text_or_null(r.limits_sha256), std::string(r.simulated ? "true" : "false")};
+            r.plan, r.limits, text_or_null(r.plan_sha256), text_or_null(r.limits_sha256), std::string(r.simulated ? "true" : "false"),
+            r.attempt > 0 ? Param(std::to_string(r.attempt)) : std::nullopt};
   }
 
   void insert_run(const RunInfo& r) { query(kInsertRun, run_params(r)); }

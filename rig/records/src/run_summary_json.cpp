@@ -8,6 +8,7 @@ nlohmann::json run_summary_json(const RunSummary& r) {
           {"outcome", r.outcome.empty() ? "(running or interrupted)" : r.outcome}, {"ended_because", r.ended_because},
           {"record", r.info.record_path}, {"plan", r.info.plan}, {"limits", r.info.limits},
           {"plan_sha256", r.info.plan_sha256}, {"limits_sha256", r.info.limits_sha256}, {"simulated", r.info.simulated},
+          {"attempt", r.info.attempt > 0 ? nlohmann::json(r.info.attempt) : nlohmann::json(nullptr)},
           {"synced_to", r.synced_to}};
 }
 

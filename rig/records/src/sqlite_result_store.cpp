@@ -18,7 +18,7 @@ namespace ldvrig::rig {
 
 namespace {
 
-constexpr std::array<const char*, 5> kMigrations{
+constexpr std::array<const char*, 6> kMigrations{
     // 1: runs, phases, measurements.
     "CREATE TABLE runs (id TEXT PRIMARY KEY, kind TEXT NOT NULL, dut_serial TEXT NOT NULL, station_id TEXT NOT NULL,"
     " operator TEXT NOT NULL, started TEXT NOT NULL, ended TEXT, outcome TEXT, software TEXT NOT NULL, record_path TEXT);"
@@ -40,6 +40,11 @@ constexpr std::array<const char*, 5> kMigrations{
     "ALTER TABLE runs ADD COLUMN plan_sha256 TEXT; ALTER TABLE runs ADD COLUMN limits_sha256 TEXT;"
     "ALTER TABLE runs ADD COLUMN simulated INTEGER NOT NULL DEFAULT 0;"
     "UPDATE runs SET simulated = 1 WHERE station_id IN ('sim', 'sim-bench');",
+    // 6: each run's attempt (RunInfo::attempt), the runs already there numbered in the order they
+    // began (a run id is time-ordered: it breaks ties of one second).
+    "ALTER TABLE runs ADD COLUMN attempt INTEGER;"
+    "UPDATE runs SET attempt = 1 + (SELECT COUNT(*) FROM runs AS e WHERE e.dut_serial = runs.dut_serial AND e.kind = runs.kind"
+    " AND (e.started < runs.started OR (e.started = runs.started AND e.id < runs.id)) AND (e.outcome IS NULL OR e.outcome <> 'ABORTED'));",
 };
 
 class Statement {
@@ -107,6 +112,12 @@ class SqliteResultStore : public ResultStore {
   }
   ~SqliteResultStore() override { sqlite3_close(db_); }
 
+  int next_attempt(const std::string& dut_serial, const std::string& kind) override {
+    Statement s(db_, "SELECT 1 + COUNT(*) FROM runs WHERE dut_serial = ? AND kind = ? AND (outcome IS NULL OR outcome <> 'ABORTED')", where_);
+    s.bind(1, dut_serial).bind(2, kind).step();
+    return static_cast<int>(s.real(0).value_or(1.0));
+  }
+
   void begin_run(const RunInfo& r) override {
     // No row that the store's own readers could not read: every text is UTF-8.
     for (const auto& [field, text] : {std::pair<const char*, const std::string&>{"id", r.id}, {"kind", r.kind},
@@ -149,7 +160,7 @@ class SqliteResultStore : public ResultStore {
     Statement s(db_,
                 "SELECT id, kind, dut_serial, station_id, operator, started, software, record_path, ended, outcome, ended_because,"
                 " plan, limits, (SELECT group_concat(target, char(31)) FROM sync_log WHERE run_id = id), plan_sha256, limits_sha256,"
-                " simulated FROM runs"
+                " simulated, attempt FROM runs"
                 " WHERE (?1 IS NULL OR dut_serial = ?1) AND (?2 IS NULL OR station_id = ?2) AND (?3 IS NULL OR outcome = ?3)"
                 " AND (?4 IS NULL OR kind = ?4) AND (?5 IS NULL OR started >= ?5) AND (?6 IS NULL OR started <= ?6)"
                 " AND (?7 IS NULL OR simulated = ?7) ORDER BY started",
@@ -168,7 +179,7 @@ class SqliteResultStore : public ResultStore {
     while (s.step()) {
       RunSummary r;
       r.info = {s.text(0),  s.text(1),  s.text(2),  s.text(3),  s.text(4),  s.text(5),         s.text(6),
-                s.text(7),  s.text(11), s.text(12), s.text(14), s.text(15), s.text(16) == "1"};
+                s.text(7),  s.text(11), s.text(12), s.text(14), s.text(15), s.text(16) == "1", static_cast<int>(s.real(17).value_or(0.0))};
       r.ended = s.text(8);
       r.outcome = s.text(9);
       r.ended_because = s.text(10);
@@ -196,11 +207,13 @@ class SqliteResultStore : public ResultStore {
   void insert_run(const RunInfo& r) {
     Statement s(db_,
                 "INSERT INTO runs (id, kind, dut_serial, station_id, operator, started, software, record_path, plan, limits,"
-                " plan_sha256, limits_sha256, simulated) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                " plan_sha256, limits_sha256, simulated, attempt) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 where_);
     s.bind(1, r.id).bind(2, r.kind).bind(3, r.dut_serial).bind(4, r.station_id).bind(5, r.operator_name).bind(6, r.started);
     s.bind(7, r.software).bind(8, r.record_path).bind(9, r.plan).bind(10, r.limits).bind(11, r.plan_sha256).bind(12, r.limits_sha256);
-    s.bind(13, r.simulated ? 1 : 0).step();
+    s.bind(13, r.simulated ? 1 : 0);
+    r.attempt > 0 ? s.bind(14, r.attempt) : s.bind(14, std::optional<double>());
+    s.step();
   }
 
   // The next seq of the run's phases is read inside the caller's transaction.

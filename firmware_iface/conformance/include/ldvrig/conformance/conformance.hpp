@@ -9,6 +9,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "ldvrig/conformance/rules.hpp"
@@ -23,11 +24,13 @@ struct RuleResult {
   const Rule* rule = nullptr;
   Verdict verdict = Verdict::kNotRun;
   std::string detail;  // what was seen: the failures, or why it did not run
+  std::string phase;   // the suite's phase that first looked at it ("descriptors", "stream", ...); empty: none did
 };
 
 struct ConformanceReport {
   std::vector<RuleResult> results;  // in the order of rules()
   double seconds = 0.0;
+  std::vector<std::pair<std::string, double>> phase_seconds;  // each phase of the suite as it ran, and how long
   std::string stopped_because;  // empty, or why the suite could not go on (the device stopped answering)
   bool conforms() const;        // every rule passed
   bool any_failed() const;

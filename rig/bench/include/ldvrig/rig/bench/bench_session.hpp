@@ -39,9 +39,11 @@ class HeartbeatLost : public std::runtime_error {
 class BenchSession {
  public:
   // Throws BenchBusy, before any link is opened, while another session holds a lock it needs
-  // (kControl: every link's; kReadOnly: its serial lines'); a controlling one throws InterlockOpen,
-  // before it writes anything, while an interlock is open.
-  explicit BenchSession(const StationConfig& config, SessionMode mode = SessionMode::kControl);
+  // (kControl: every link's; kReadOnly: its serial lines') or, for a controller, others queue for
+  // it first, unless the bench comes free for it within wait.seconds (a controller's wait: a stop
+  // and a reader neither wait nor queue); a controlling one throws InterlockOpen, before it writes
+  // anything, while an interlock is open.
+  explicit BenchSession(const StationConfig& config, SessionMode mode = SessionMode::kControl, const BenchWait& wait = {});
   // Leaving a controlling session by an exception, or after its interlocks tripped, runs safe_stop()
   // first and shows red; the stack light is left safe.
   ~BenchSession();

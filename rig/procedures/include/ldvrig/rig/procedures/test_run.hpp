@@ -5,6 +5,7 @@
 // factory needs to trace the run months later (docs/procedures.md, "Records, database, report"): DUT, station, operator, times,
 // software and commit, the limits file and its hash, the station configuration, every
 // measurement, and the raw captures with their hashes.
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -81,13 +82,15 @@ class TestRun {
 
  private:
   void write_record();
-  void record_phase(const PhaseRecord& rec, const nlohmann::json& data);
+  // duration_s: the phase's time by the steady clock (started and ended are whole seconds).
+  void record_phase(const PhaseRecord& rec, const nlohmann::json& data, double duration_s);
   void record_unset_measurements();
 
   void emit(const nlohmann::json& event) const {
     if (events_) events_(event);
   }
 
+  std::chrono::steady_clock::time_point began_;
   RunInfo info_;
   const TestLimits& limits_;
   std::vector<std::string> judged_;

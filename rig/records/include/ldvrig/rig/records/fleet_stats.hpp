@@ -44,15 +44,20 @@ struct MeasurementStats {
 // "n < 30" (of first attempts) where there are too few values, "-" without a limit or a spread.
 std::string capability_text(const MeasurementStats& s);
 
-// First-pass yield: of the DUTs tested in the group, those whose first run in it passed; final
-// yield: those whose last run in it passed. Any outcome but PASS is not a pass.
+// The yields of a group (a station, a plan or a limits version, or all), from the runs with a
+// verdict: ABORTED runs are left out (an aborted run is no test; they are counted apart), ERROR and
+// TIMEOUT count as not passed. First-pass yield: of the DUTs whose first attempt (RunInfo::attempt
+// 1) is in the group, those it passed; final yield: of the DUTs tested in the group, those whose
+// last run in it passed; retest rate: of the group's runs, those that were a later attempt. A run
+// of unknown attempt (0) takes its place among the DUT's runs loaded, by time.
 struct YieldRow {
   std::string by;    // "station", "plan", "limits" or "all"
   std::string key;   // the station id, the plan's or the limits' versioned_label, or "all"
   std::string kind;  // fat or checkout
-  std::size_t runs = 0, duts = 0, first_pass = 0, final_pass = 0;
-  double first_pass_yield() const { return duts ? static_cast<double>(first_pass) / static_cast<double>(duts) : 0.0; }
+  std::size_t runs = 0, aborted = 0, duts = 0, first_attempts = 0, first_pass = 0, final_pass = 0, retests = 0;
+  double first_pass_yield() const { return first_attempts ? static_cast<double>(first_pass) / static_cast<double>(first_attempts) : 0.0; }
   double final_yield() const { return duts ? static_cast<double>(final_pass) / static_cast<double>(duts) : 0.0; }
+  double retest_rate() const { return runs ? static_cast<double>(retests) / static_cast<double>(runs) : 0.0; }
 };
 
 struct FailedRun {

@@ -20,6 +20,11 @@ struct RunInfo {
   std::string plan, limits;  // "NAME VERSION" of the plan and the limits file the run used
   std::string plan_sha256, limits_sha256;  // their contents' SHA-256: an edited file of the same name and version differs
   bool simulated = false;  // on a simulated bench (--sim, or a station file that says simulated = true)
+  // The how-manieth test of this DUT by this procedure: 1 + its earlier runs of the kind in the
+  // database the run began in, ABORTED ones left out (an aborted run is not a test: the next one is
+  // the same attempt); sync keeps it. 0: not known (a run of a database older than schema 6 that
+  // was copied in before its migration numbered it).
+  int attempt = 0;
 };
 
 // How stats and the fleet page name a plan or limits file: "NAME VERSION (sha256 1a2b3c4d5e6f)",
@@ -51,6 +56,8 @@ struct RunFilter {
 class ResultStore {
  public:
   virtual ~ResultStore() = default;
+  // The attempt a run of this DUT and procedure that begins now has (RunInfo::attempt).
+  virtual int next_attempt(const std::string& dut_serial, const std::string& kind) = 0;
   virtual void begin_run(const RunInfo& run) = 0;
   virtual void add_phase(const std::string& run_id, const PhaseRecord& phase) = 0;
   virtual void end_run(const std::string& run_id, TestOutcome outcome, const std::string& ended, const std::string& why) = 0;
