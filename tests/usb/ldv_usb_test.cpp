@@ -146,9 +146,20 @@ TEST(LdvUsb, FramesLeftFromAnEarlierStreamAreDroppedAndTheNextStreamStartsAtItsF
   ldv.stop_stream();
   std::this_thread::sleep_for(std::chrono::seconds(1));
   LdvStream stream(ldv);
+  // Until the leftovers have all come in (none for 300 ms): one that came after START_STREAM would
+  // be the new stream's to the host (PROTOCOL.md), and on a busy machine they trickle in.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (stream.stats().leftover == 0 && std::chrono::steady_clock::now() < deadline)
+  auto quiet_since = std::chrono::steady_clock::now();
+  for (std::uint64_t seen = 0; std::chrono::steady_clock::now() < deadline;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const std::uint64_t now_seen = stream.stats().leftover;
+    if (now_seen != seen || now_seen == 0) {
+      seen = now_seen;
+      quiet_since = std::chrono::steady_clock::now();
+    } else if (std::chrono::steady_clock::now() - quiet_since > std::chrono::milliseconds(300)) {
+      break;
+    }
+  }
   ASSERT_GT(stream.stats().leftover, 0u);
   stream.start();
   const std::vector<TimedFrame> frames = collect(stream, 2000);
