@@ -30,7 +30,9 @@ def case(out, name, sim_args, cal_args=()):
     run("calibrate", drive, "--out", calib, *cal_args)
     run("dr", drive, "--calib", calib, "--out", out / name / "dr_calibrated.json")
     truth = json.loads((drive / "drive.json").read_text())["truth"]["ldv"]
-    (out / name / "calib_true.json").write_text(json.dumps(truth))
+    # A calib.json of the truth: the keys a calib.json has (the truth also tells the noise, the dropouts).
+    calib_keys = ("phi_mz_deg", "dtheta1_deg", "dtheta2_deg", "scale", "lever_arm_m", "delay_s")
+    (out / name / "calib_true.json").write_text(json.dumps({k: truth[k] for k in calib_keys}))
     run("dr", drive, "--calib", out / name / "calib_true.json", "--out", out / name / "dr_true.json")
     c = json.loads(calib.read_text())
     dr = json.loads((out / name / "dr_calibrated.json").read_text())

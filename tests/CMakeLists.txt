@@ -11,18 +11,23 @@ add_executable(nav_tests
   nav/alignment_test.cpp
   nav/bench_fit_test.cpp
   nav/calibration_consistency_test.cpp
+  nav/correlated_dgps_test.cpp
   nav/csv_reader_test.cpp
   nav/earth_test.cpp
   nav/ins_error_model_test.cpp
+  nav/imu_gaps_test.cpp
   nav/insmech_test.cpp
   nav/integrated_navigation_test.cpp
   nav/ldv_calibration_test.cpp
   nav/ldv_installation_test.cpp
   nav/ldv_model_test.cpp
+  nav/lever_arms_test.cpp
   nav/rotation_test.cpp
   nav/paper_route_test.cpp
   nav/read_ahead_test.cpp
   nav/scenario_test.cpp
+  nav/static_period_test.cpp
+  nav/time_tags_test.cpp
   nav/sensor_models_test.cpp
   nav/simulator_floor_test.cpp
 )

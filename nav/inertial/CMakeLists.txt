@@ -1,7 +1,9 @@
 # inertial: strapdown mechanization, static alignment, pure INS, its error model, runs over a drive.
 add_library(ldvrig_nav_inertial
   src/alignment.cpp
+  src/chi_square.cpp
   src/error_tracker.cpp
+  src/imu_gaps.cpp
   src/ins_error_model.cpp
   src/insmech.cpp
   src/navigation_run.cpp

@@ -1,6 +1,8 @@
 // ldvrig calibrate: the DGPS-aided Kalman calibration of the 2D LDV over a drive.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "commands.hpp"
@@ -76,6 +78,18 @@ nlohmann::json observability_warnings(const nav::CalibrationResult& r, const Cal
                             "it): the LDV does something the model leaves out; a lever arm or an output delay? try "
                             "--lever-arm --delay",
                             r.ldv_rows_rejected, r.updates));
+  // White noise that the filter models leaves white innovations; correlated DGPS noise does not,
+  // and the sigmas would be too small.
+  if (r.innovation_pairs >= 30 && r.innovation_autocorrelation > a.filter.max_innovation_autocorrelation) {
+    const double tau = -a.filter.update_interval_s / std::log(std::clamp(r.innovation_autocorrelation, 1e-6, 0.999999));
+    w.push_back(fmt::format("the DGPS fixes' innovations are correlated from one update to the next ({:.2f} over {} pairs, "
+                            "above {:.2f}): the DGPS's noise is not the {} noise the filter assumes, and the sigmas are too "
+                            "small; give --gnss-correlation-s (the innovations suggest about {:.0f} s)",
+                            r.innovation_autocorrelation, r.innovation_pairs, a.filter.max_innovation_autocorrelation,
+                            a.filter.gnss_correlation_s > 0.0 ? fmt::format("Gauss-Markov ({:g} s)", a.filter.gnss_correlation_s)
+                                                              : std::string("white"),
+                            tau));
+  }
   if (r.restarts > 0)
     w.push_back(fmt::format("the filter lost the DGPS {} times (every fix refused for 10 s) and restarted from a fix: "
                             "its errors outgrew its model; nothing it estimated can be trusted",
@@ -91,11 +105,12 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
     throw rig::InputError(fmt::format("--serial {}: {} says the drive was recorded by LDV {} (ldv.serial)", *a.serial,
                                       (a.drive / "drive.json").string(), *info.ldv_serial));
   const std::optional<std::string> serial = a.serial ? a.serial : info.ldv_serial;
-  nav::NavRunOptions run;
-  run.static_s = a.static_s.value_or(info.static_s);
+  const nav::NavRunOptions run = run_options(info, a.static_s);
   nav::CalibrationOptions fo = a.filter;
   fo.theta_d = info.theta_d;
   fo.ldv_rate_hz = info.ldv_rate_hz;
+  fo.gnss_antenna_b = info.gnss_antenna_b;
+  fo.no_slip_point_b = info.no_slip_point_b;
   auto result = std::make_shared<nav::CalibrationResult>();
   rig::ProgressBar bar("calibrate", !global.quiet);
   const nav::NavRunResult nr = nav::run_navigation(a.drive, run, nav::ldv_calibration_navigator(a.drive, fo, result),
@@ -130,6 +145,10 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
     j["delay_s"] = r.delay_s;
     j["sigma_delay_s"] = r.sigma_delay_s;
   }
+  if (fo.estimate_antenna) {
+    j["gnss_antenna_m"] = vec_json(r.gnss_antenna_b, 1.0);
+    j["sigma_gnss_antenna_m"] = vec_json(r.sigma_gnss_antenna, 1.0);
+  }
   j["gyro_bias_deg_h"] = vec_json(r.gyro_bias, 3600.0 / kDeg);
   j["sigma_gyro_bias_deg_h"] = vec_json(r.sigma_gyro_bias, 3600.0 / kDeg);
   j["accel_bias_ug"] = vec_json(r.accel_bias, 1.0 / kUg);
@@ -139,13 +158,19 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   j["ldv_rows_skipped"] = r.ldv_rows_skipped;
   j["ldv_rows_rejected"] = r.ldv_rows_rejected;
   j["restarts"] = r.restarts;
+  j["innovation_autocorrelation"] = r.innovation_autocorrelation;
   j["outage_restarts"] = r.outage_restarts;
   j["maneuvers"] = {{"turned_deg", r.turned_deg}, {"speed_changes_mps", r.speed_changes_mps}};
   j["options"] = {{"smoother", fo.smoother},
                   {"estimate_scale", fo.estimate_scale},
                   {"estimate_lever_arm", fo.estimate_lever_arm},
                   {"estimate_delay", fo.estimate_delay},
+                  {"estimate_antenna", fo.estimate_antenna},
+                  {"gnss_antenna_m", vec_json(fo.gnss_antenna_b, 1.0)},
+                  {"no_slip_point_m", vec_json(fo.no_slip_point_b, 1.0)},
                   {"update_interval_s", fo.update_interval_s},
+                  {"gnss_latency_s", fo.gnss_latency_s},
+                  {"gnss_correlation_s", fo.gnss_correlation_s},
                   {"gate_sigma", fo.gate_sigma},
                   {"static_s", run.static_s},
                   {"theta_d_deg", fo.theta_d / kDeg},
@@ -185,6 +210,7 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   if (!serial)
     fmt::print("  {} names no LDV (give --serial, or ldv.serial in drive.json): a checkout refuses it unless told whose it is\n",
                a.out.string());
+  print_run_notes(j["navigation"]);
   for (const auto& w : warnings) fmt::print(stderr, "WARNING: {}\n", w.get<std::string>());
   return j;
 }
@@ -217,6 +243,13 @@ void add_calibrate_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--scale,!--no-scale", a->filter.estimate_scale, "Estimate a common LDV scale factor")->capture_default_str();
   cmd->add_flag("--lever-arm,!--no-lever-arm", a->filter.estimate_lever_arm, "Estimate the IMU-to-LDV lever arm")->capture_default_str();
   cmd->add_flag("--delay,!--no-delay", a->filter.estimate_delay, "Estimate the LDV output delay")->capture_default_str();
+  cmd->add_flag("--antenna,!--no-antenna", a->filter.estimate_antenna,
+                "Estimate the GNSS antenna's lever arm (starting from drive.json's gnss.antenna_m)")->capture_default_str();
+  cmd->add_option("--gnss-latency-s", a->filter.gnss_latency_s, "How late the receiver tags its fixes: a fix tagged t holds the position of t minus this")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--gnss-correlation-s", a->filter.gnss_correlation_s,
+                  "The DGPS noise's time constant, as a Gauss-Markov process of the fixes' sigma (0: white)")
+      ->capture_default_str()->check(CLI::Range(0.0, 3600.0));
   cmd->add_option("--gate-sigma", a->filter.gate_sigma, "Innovation gate, as a normal sigma turned into a chi-square quantile")->capture_default_str()->check(kFinitePositive);
   cmd->add_option("--warn-phi-mz-deg", a->warn_phi_mz_deg, "Warn that phi_mz is not calibrated above this sigma")->capture_default_str()->check(kFinitePositive);
   cmd->add_option("--warn-dtheta-deg", a->warn_dtheta_deg, "Warn that dtheta1 or dtheta2 is not calibrated above this sigma")->capture_default_str()->check(kFinitePositive);

@@ -67,6 +67,8 @@ nlohmann::json run_sim_drive(const nav::ScenarioConfig& config, const std::files
 // What every navigation run over a drive shares: its options from drive.json (or --static-s), and
 // its output (out as JSON, the error series beside it) with the one-line summary.
 nav::NavRunOptions run_options(const rig::DriveInfo& info, std::optional<double> static_s);
+// Notes on stderr of what the run met (nav_run_json's): a static period that moved, IMU gaps.
+void print_run_notes(const nlohmann::json& nav_run);
 nlohmann::json finish_nav_output(nlohmann::json j, const nav::NavRunResult& r, const std::filesystem::path& out);
 void print_nav_summary(const char* what, const nlohmann::json& j, const std::filesystem::path& out);
 // START_S:DURATION_S, as --gnss-outage and --outage take it; the error names the option.

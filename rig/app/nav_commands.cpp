@@ -21,6 +21,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 nav::NavRunOptions run_options(const rig::DriveInfo& info, std::optional<double> static_s) {
   nav::NavRunOptions o;
   o.static_s = static_s.value_or(info.static_s);
+  o.imu_rate_hz = info.imu_rate_hz;
+  o.gnss_antenna_b = info.gnss_antenna_b;
   return o;
 }
 
@@ -41,6 +43,19 @@ void print_nav_summary(const char* what, const nlohmann::json& j, const std::fil
     fmt::print("; against truth {:.2f} m, {:.2f} m", j["max_horizontal_error_truth_m"].get<double>(),
                j["max_altitude_error_truth_m"].get<double>());
   fmt::print("\n  wrote {} and {}\n", out.string(), j["series_csv"].get<std::string>());
+  print_run_notes(j);
+}
+
+void print_run_notes(const nlohmann::json& run) {
+  if (const nlohmann::json& moved = run["alignment"]["motion_t_s"]; !moved.is_null())
+    fmt::print(stderr, "NOTE: the vehicle moved at {:.2f} s, within the static period: the alignment ended there\n", moved.get<double>());
+  const nlohmann::json& gaps = run["imu_gaps"];
+  const auto count = gaps["gaps"].get<std::size_t>();
+  if (count == 0) return;
+  fmt::print(stderr, "NOTE: the IMU data have {} gap(s) beyond 1.5 intervals of {:g} s ({:.3f} s in all, the longest {:.3f} s), "
+                     "bridged with interpolated increments; {} longer than {:g} s ended a segment\n",
+             count, gaps["nominal_interval_s"].get<double>(), gaps["total_s"].get<double>(), gaps["longest_s"].get<double>(),
+             gaps["long_gaps"].get<std::size_t>(), gaps["max_bridged_s"].get<double>());
 }
 
 nav::GnssOutage parse_outage(const std::string& s, const std::string& option) {
@@ -81,6 +96,7 @@ nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<st
   } else if (imu_biases) {
     throw rig::InputError("--imu-biases takes the biases from --calib FILE: give the calib.json of `ldvrig calibrate`");
   }
+  params.no_slip_point_b = info.no_slip_point_b;
   nav::NavRunOptions options = run_options(info, static_s);
   options.imu_biases = biases;
   nav::DrCounters counters;

@@ -24,10 +24,11 @@ struct Overrides {
   bool error_free = false;
   std::optional<double> lat_deg, lon_deg, height_m, yaw_deg, static_s, speed_scale, imu_hz, truth_hz;
   std::optional<double> phi_mz_deg, dtheta1_deg, dtheta2_deg, ldv_scale, ldv_noise, ldv_dropout, ldv_rate;
-  std::optional<std::vector<double>> lever_arm;
+  std::optional<std::vector<double>> lever_arm, gnss_antenna, no_slip_point;
   std::optional<double> ldv_delay;
   std::optional<double> gyro_bias, accel_bias, arw, vrw;
-  std::optional<double> gnss_sigma_h, gnss_sigma_u, gnss_rate, outlier_fraction, outlier_m;
+  std::optional<double> gnss_sigma_h, gnss_sigma_u, gnss_rate, outlier_fraction, outlier_m, gnss_time_offset, gnss_latency,
+      gnss_correlation;
   std::vector<std::string> outages;
   std::optional<double> bounce_m, pitch_osc_deg, load_change_deg;
 };
@@ -57,7 +58,10 @@ nav::ScenarioConfig config_from(const Overrides& o) {
   set_if(o.ldv_dropout, c.ldv.dropout_fraction);
   set_if(o.ldv_rate, c.ldv.rate_hz);
   set_if(o.ldv_delay, c.ldv.delay_s);
-  if (o.lever_arm) c.ldv.lever_arm_b = nav::Vec3((*o.lever_arm)[0], (*o.lever_arm)[1], (*o.lever_arm)[2]);
+  const auto vec = [](const std::vector<double>& v) { return nav::Vec3(v[0], v[1], v[2]); };
+  if (o.lever_arm) c.ldv.lever_arm_b = vec(*o.lever_arm);
+  if (o.gnss_antenna) c.gnss.antenna_b = vec(*o.gnss_antenna);
+  if (o.no_slip_point) c.no_slip_point_b = vec(*o.no_slip_point);
   set_if(o.gyro_bias, c.imu.gyro_bias_deg_h);
   set_if(o.accel_bias, c.imu.accel_bias_ug);
   set_if(o.arw, c.imu.arw_deg_rth);
@@ -67,6 +71,9 @@ nav::ScenarioConfig config_from(const Overrides& o) {
   set_if(o.gnss_rate, c.gnss.rate_hz);
   set_if(o.outlier_fraction, c.gnss.outlier_fraction);
   set_if(o.outlier_m, c.gnss.outlier_m);
+  set_if(o.gnss_time_offset, c.gnss.time_offset_s);
+  set_if(o.gnss_latency, c.gnss.latency_s);
+  set_if(o.gnss_correlation, c.gnss.correlation_s);
   for (const std::string& s : o.outages) c.gnss.outages.push_back(parse_outage(s, "--gnss-outage"));
   set_if(o.bounce_m, c.roughness.bounce_amplitude_m);
   if (o.pitch_osc_deg) c.roughness.pitch_amplitude_rad = *o.pitch_osc_deg * kDeg;
@@ -122,6 +129,8 @@ void add_sim_drive_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--bounce-m", o->bounce_m, "Body bounce amplitude (road roughness)")->group(g);
   cmd->add_option("--pitch-osc-deg", o->pitch_osc_deg, "Body pitch oscillation amplitude")->group(g);
   cmd->add_option("--load-change-deg", o->load_change_deg, "Body pitch step when the load changes at the far end")->group(g);
+  cmd->add_option("--no-slip-point-m", o->no_slip_point, "The rear axle's middle from the IMU in b: X,Y,Z (an IMU ahead of it slips in turns)")
+      ->group(g)->expected(3)->delimiter(',');
   g = "2D LDV truth (dtheta_i = theta_i - theta_d)";
   cmd->add_option("--ldv-phi-mz-deg", o->phi_mz_deg, "Heading misalignment (default -0.28691)")->group(g);
   cmd->add_option("--ldv-dtheta1-deg", o->dtheta1_deg, "Probe 1 inclination error (default -1.21587)")->group(g);
@@ -131,7 +140,7 @@ void add_sim_drive_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--ldv-dropout-fraction", o->ldv_dropout, "Share of invalid samples, in bursts")->group(g)->check(CLI::Range(0.0, 0.99));
   cmd->add_option("--ldv-lever-arm-m", o->lever_arm, "LDV position relative to the IMU in b: X,Y,Z")->group(g)->expected(3)->delimiter(',');
   cmd->add_option("--ldv-delay-s", o->ldv_delay, "Output delay: each sample reports the velocity of this long ago")->group(g)->check(kFiniteNonNegative);
-  cmd->add_option("--ldv-rate-hz", o->ldv_rate, "LDV output rate (divides the IMU rate)")->group(g)->check(kFinitePositive);
+  cmd->add_option("--ldv-rate-hz", o->ldv_rate, "LDV output rate (divides the IMU rate, or is a multiple of it)")->group(g)->check(kFinitePositive);
   g = "IMU";
   cmd->add_option("--imu-hz", o->imu_hz, "IMU rate (default 100)")->group(g)->check(kFinitePositive);
   cmd->add_option("--gyro-bias-deg-h", o->gyro_bias, "Gyro bias per axis, sign drawn per axis (default 0.003)")->group(g)->check(kFiniteNonNegative);
@@ -142,9 +151,17 @@ void add_sim_drive_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--gnss-rate-hz", o->gnss_rate, "Fix rate (default 10)")->group(g)->check(kFinitePositive);
   cmd->add_option("--gnss-sigma-h-m", o->gnss_sigma_h, "Horizontal noise per axis (default 0.1)")->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--gnss-sigma-u-m", o->gnss_sigma_u, "Height noise (default 0.02)")->group(g)->check(kFiniteNonNegative);
+  cmd->add_option("--gnss-antenna-m", o->gnss_antenna, "The antenna from the IMU in b: X,Y,Z (the fixes are of it)")
+      ->group(g)->expected(3)->delimiter(',');
+  cmd->add_option("--gnss-correlation-s", o->gnss_correlation, "Time constant of Gauss-Markov DGPS noise, same sigma (default 0: white)")
+      ->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--gnss-outage", o->outages, "An outage START_S:DURATION_S; repeatable")->group(g);
   cmd->add_option("--gnss-outlier-fraction", o->outlier_fraction, "Share of fixes thrown off")->group(g)->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--gnss-outlier-m", o->outlier_m, "How far an outlier is thrown (default 20)")->group(g);
+  cmd->add_option("--gnss-time-offset-s", o->gnss_time_offset, "The fixes' epochs after the IMU's, within one IMU interval (default 0)")
+      ->group(g)->check(kFiniteNonNegative);
+  cmd->add_option("--gnss-latency-s", o->gnss_latency, "Each fix is tagged this late: it holds the position of its tag minus this (default 0)")
+      ->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--truth-hz", o->truth_hz, "truth.csv rate (default 10)")->group(g)->check(kFinitePositive);
   cmd->callback([o, &global] {
     const nav::ScenarioConfig c = config_from(*o);

@@ -59,7 +59,7 @@ void BM_DeadReckoning(benchmark::State& state) {
     LdvSample ldv{0.0, 3.4, 3.3, true};
     for (const ImuSample& s : imu) {
       ldv.t = s.t;
-      dr.update(s, &ldv);
+      dr.update(s, std::span<const LdvSample>(&ldv, 1));
     }
     benchmark::DoNotOptimize(dr.state());
   }

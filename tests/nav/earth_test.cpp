@@ -72,3 +72,18 @@ TEST(Earth, ALatitudeTrackStaysOnTheDirectTermsOverAWholeDrive) {
   const LatitudeTerms jumped = track.at(-0.5);
   EXPECT_NEAR(jumped.sin, std::sin(-0.5), 1e-16);
 }
+
+TEST(Earth, LongitudeWrapsAtTheAntimeridian) {
+  constexpr double kPi = std::numbers::pi;
+  EXPECT_DOUBLE_EQ(wrap_longitude(kPi + 0.1), -kPi + 0.1);
+  EXPECT_DOUBLE_EQ(wrap_longitude(-kPi - 0.1), kPi - 0.1);
+  EXPECT_DOUBLE_EQ(wrap_longitude(-kPi), kPi);
+  EXPECT_DOUBLE_EQ(wrap_longitude(0.5), 0.5);
+  EXPECT_NEAR(longitude_difference(-kPi + 1e-4, kPi - 1e-4), 2e-4, 1e-15);
+  // 20 m apart across the meridian, as 20 m apart anywhere else.
+  const Geodetic west{0.5, kPi - 1e-6, 10.0};
+  const Geodetic east = displace(west, Vec3(20.0, 0.0, 0.0));
+  EXPECT_LT(east.lon, 0.0);
+  EXPECT_NEAR(enu_offset(west, east).x(), 20.0, 1e-9);
+  EXPECT_NEAR(enu_offset(east, west).x(), -20.0, 1e-6);
+}

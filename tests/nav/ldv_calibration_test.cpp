@@ -5,6 +5,7 @@
 
 #include <numbers>
 
+#include "ldvrig/nav/drive_files/drive_io.hpp"
 #include "ldvrig/nav/simulator/drive_simulator.hpp"
 #include "test_util.hpp"
 
@@ -16,6 +17,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 struct Outcome {
   ScenarioConfig config;
   CalibrationResult result;
+  std::size_t fixes_west_of_180 = 0, fixes_east_of_180 = 0;  // longitude above 0, below 0 (near the antimeridian)
 };
 
 Outcome calibrate_short_drive(const std::function<void(ScenarioConfig&)>& tweak, const CalibrationOptions& o = {}) {
@@ -32,6 +34,7 @@ Outcome calibrate_short_drive(const std::function<void(ScenarioConfig&)>& tweak,
   run.static_s = out.config.static_s;
   run_navigation(dir.path(), run, ldv_calibration_navigator(dir.path(), o, result));
   out.result = *result;
+  for (const GnssFix& f : read_all<GnssFix>(dir.path())) ++(f.pos.lon > 0.0 ? out.fixes_west_of_180 : out.fixes_east_of_180);
   return out;
 }
 
@@ -65,6 +68,19 @@ TEST(LdvCalibration, BridgesADgpsOutage) {
   const Outcome o = calibrate_short_drive([](ScenarioConfig& c) { c.gnss.outages = {{300.0, 120.0}}; });
   EXPECT_EQ(o.result.outage_restarts, 1u);
   expect_within_3_sigma(o);
+}
+
+TEST(LdvCalibration, ADriveAcrossTheAntimeridianCalibratesAsAnyOther) {
+  const Outcome here = calibrate_short_drive([](ScenarioConfig&) {});
+  const Outcome there = calibrate_short_drive([](ScenarioConfig& c) { c.start.lon = -179.999 * kDeg; });
+  ASSERT_GT(there.fixes_west_of_180, 100u);  // the fixes' longitudes go from -179.999 to +179.99x
+  ASSERT_GT(there.fixes_east_of_180, 100u);
+  EXPECT_EQ(there.result.rejected_fixes, here.result.rejected_fixes);
+  EXPECT_EQ(there.result.restarts, 0u);
+  // Longitude enters no physics: the same drive anywhere else gives the same calibration.
+  EXPECT_NEAR(there.result.ldv.phi_mz, here.result.ldv.phi_mz, 0.01 * here.result.sigma_ldv.x());
+  EXPECT_NEAR(there.result.ldv.dtheta1, here.result.ldv.dtheta1, 0.01 * here.result.sigma_ldv.y());
+  EXPECT_NEAR(there.result.ldv.dtheta2, here.result.ldv.dtheta2, 0.01 * here.result.sigma_ldv.z());
 }
 
 TEST(LdvCalibration, ToleratesLdvDropouts) {

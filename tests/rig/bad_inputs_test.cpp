@@ -412,8 +412,10 @@ TEST_F(BadInputs, DriveDescriptions) {
       {"a misspelt rate", {{"\"ldv\": 100.0", "\"ldvv\": 100.0"}}, "key 'rates_hz.ldvv': unknown key; did you mean ldv?"},
       {"a misspelt truth", {{"\"dtheta1_deg\": -1.21587", "\"dtheta_1_deg\": -1.21587"}},
        "key 'truth.ldv.dtheta_1_deg': unknown key; did you mean dtheta1_deg?"},
-      {"a section no writer writes", {{"\"static_s\": 120.0", "\"static_s\": 120.0, \"vehicle\": {\"id\": 7}"}},
-       "key 'vehicle': unknown key (known here: format, format_version, generator, static_s, rates_hz, ldv, truth)"},
+      {"a section no writer writes", {{"\"static_s\": 120.0", "\"static_s\": 120.0, \"driver\": {\"id\": 7}"}},
+       "key 'driver': unknown key (known here: format, format_version, generator, static_s, rates_hz, ldv, truth, gnss, vehicle)"},
+      {"a key a known section does not have", {{"\"static_s\": 120.0", "\"static_s\": 120.0, \"vehicle\": {\"id\": 7}"}},
+       "key 'vehicle.id': unknown key (known here: no_slip_point_m)"},
       {"another format", {{"\"ldvrig-drive\"", "\"somebody-else\""}}, "key 'format' is \"somebody-else\", not \"ldvrig-drive\""},
       {"a version this ldvrig does not read", {{"\"format_version\": 1", "\"format_version\": 2"}},
        "format_version 2, and this ldvrig reads version 1"},
@@ -492,7 +494,7 @@ TEST_F(BadDrives, CsvFilesWhoseNumbersCannotBeMeasurements) {
     expect_refused(command, spoilt("imu.csv", [](std::string s) { return replace_line(s, 2, "0.02,0,0,0,0,0,1e300"); }), "imu.csv",
                    ":3: a velocity increment of 1e+300 m/s");
     expect_refused(command, spoilt("imu.csv", [](std::string s) { return last_line_with_time(s, "1e308"); }), "imu.csv",
-                   "s after the sample before: an IMU interval of more than 1 s");
+                   "s after the sample before: an IMU interval of more than 10 s");
     expect_refused(command, spoilt("imu.csv", [](std::string s) { return s.substr(0, s.size() - 3); }), "imu.csv",
                    "the last line has no newline");
     expect_refused(command, spoilt("drive.json", [](std::string s) {

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ldvrig/nav/earth/earth.hpp"
+
 namespace ldvrig::nav {
 
 namespace {
@@ -13,12 +15,12 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 Geodetic geodetic_from_deg(double lat_deg, double lon_deg, double h) {
   if (std::abs(lat_deg) > 90.0) throw std::invalid_argument("lat_deg must lie in [-90, 90]");
   if (std::abs(lon_deg) > 360.0) throw std::invalid_argument("lon_deg must lie in [-360, 360]");
-  return {lat_deg * kDeg, lon_deg * kDeg, h};
+  return {lat_deg * kDeg, wrap_longitude(lon_deg * kDeg), h};
 }
 
 void put_geodetic(const Geodetic& p, std::span<double> v) {
   v[1] = p.lat / kDeg;
-  v[2] = p.lon / kDeg;
+  v[2] = wrap_longitude(p.lon) / kDeg;
   v[3] = p.h;
 }
 }  // namespace
@@ -27,7 +29,7 @@ ImuSample RecordFormat<ImuSample>::from(std::span<const double> v) {
   return {v[0], Vec3(v[1], v[2], v[3]), Vec3(v[4], v[5], v[6])};
 }
 std::string RecordFormat<ImuSample>::step_error(double dt, const ImuSample& r) {
-  constexpr double kMaxStepS = 1.0, kMaxRateRadS = 2000.0 * kDeg, kMaxAccelMps2 = 100.0 * 9.80665;
+  constexpr double kMaxStepS = 10.0, kMaxRateRadS = 2000.0 * kDeg, kMaxAccelMps2 = 100.0 * 9.80665;
   // The stream is made only for a sample that fails: this runs for every IMU sample of a drive.
   const auto message = [](const auto&... parts) {
     std::ostringstream e;

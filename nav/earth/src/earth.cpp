@@ -1,6 +1,7 @@
 #include "ldvrig/nav/earth/earth.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace ldvrig::nav {
 
@@ -30,14 +31,23 @@ Vec3 transport_rate_n(const Geodetic& p, const Vec3& v_n) {
   return {-v_n.y() / (r.meridian + p.h), v_n.x() / rn, v_n.x() * std::tan(p.lat) / rn};
 }
 
+double wrap_longitude(double lon) {
+  constexpr double kPi = std::numbers::pi;
+  // Every position update calls this: the common case is a single comparison.
+  if (lon > kPi || lon <= -kPi) lon = std::remainder(lon, 2.0 * kPi);
+  return lon == -kPi ? kPi : lon;
+}
+
+double longitude_difference(double b, double a) { return wrap_longitude(b - a); }
+
 Vec3 enu_offset(const Geodetic& a, const Geodetic& b) {
   const Radii r = radii_of_curvature(a.lat);
-  return {(b.lon - a.lon) * (r.normal + a.h) * std::cos(a.lat), (b.lat - a.lat) * (r.meridian + a.h), b.h - a.h};
+  return {longitude_difference(b.lon, a.lon) * (r.normal + a.h) * std::cos(a.lat), (b.lat - a.lat) * (r.meridian + a.h), b.h - a.h};
 }
 
 Geodetic displace(const Geodetic& p, const Vec3& enu) {
   const Radii r = radii_of_curvature(p.lat);
-  return {p.lat + enu.y() / (r.meridian + p.h), p.lon + enu.x() / ((r.normal + p.h) * std::cos(p.lat)),
+  return {p.lat + enu.y() / (r.meridian + p.h), wrap_longitude(p.lon + enu.x() / ((r.normal + p.h) * std::cos(p.lat))),
           p.h + enu.z()};
 }
 

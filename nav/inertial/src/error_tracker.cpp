@@ -7,7 +7,7 @@ namespace ldvrig::nav {
 
 namespace {
 Geodetic lerp(const Geodetic& a, const Geodetic& b, double w) {
-  return {a.lat + w * (b.lat - a.lat), a.lon + w * (b.lon - a.lon), a.h + w * (b.h - a.h)};
+  return {a.lat + w * (b.lat - a.lat), wrap_longitude(a.lon + w * longitude_difference(b.lon, a.lon)), a.h + w * (b.h - a.h)};
 }
 }  // namespace
 

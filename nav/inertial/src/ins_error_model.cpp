@@ -1,6 +1,7 @@
 #include "ldvrig/nav/inertial/ins_error_model.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace ldvrig::nav {
 
@@ -47,10 +48,16 @@ Mat12 ins_error_dynamics(const NavState& s, const Vec3& f_n) {
   return F;
 }
 
-Mat12 ins_process_noise(double arw, double vrw, double dt) {
+Mat12 ins_process_noise(const ImuSpec& spec, double dt) {
+  constexpr double kDeg = std::numbers::pi / 180.0, kUg = 1e-6 * 9.80665;
+  const double arw = spec.arw_deg_rth * kDeg / 60.0, vrw = spec.vrw_ug_rthz * kUg;
+  const double gyro_bi = spec.gyro_bias_instability_deg_h * kDeg / 3600.0, accel_bi = spec.accel_bias_instability_ug * kUg;
+  const double per_s = 2.0 / spec.bias_correlation_s;
   Mat12 Q = Mat12::Zero();
   Q.block<3, 3>(kAttitude, kAttitude).diagonal().setConstant(arw * arw * dt);
   Q.block<2, 2>(kVelocity, kVelocity).diagonal().setConstant(vrw * vrw * dt);
+  Q.block<3, 3>(kGyroBias, kGyroBias).diagonal().setConstant(gyro_bi * gyro_bi * per_s * dt);
+  Q.block<2, 2>(kAccelBias, kAccelBias).diagonal().setConstant(accel_bi * accel_bi * per_s * dt);
   return Q;
 }
 

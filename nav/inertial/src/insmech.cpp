@@ -19,7 +19,7 @@ FrameRates frame_rates(const Geodetic& p, const Vec3& v_n) { return frame_rates(
 
 FrameRates extrapolated_mid_rates(const NavState& last, const NavState& before_last, const LatitudeTerms& last_lat) {
   const double d = 0.5 * (last.pos.lat - before_last.pos.lat);
-  const Geodetic p{last.pos.lat + d, 1.5 * last.pos.lon - 0.5 * before_last.pos.lon, 1.5 * last.pos.h - 0.5 * before_last.pos.h};
+  const Geodetic p{last.pos.lat + d, wrap_longitude(last.pos.lon + 0.5 * longitude_difference(last.pos.lon, before_last.pos.lon)), 1.5 * last.pos.h - 0.5 * before_last.pos.h};
   return frame_rates(p, shifted(last_lat, last.pos.lat, d), 1.5 * last.v_n - 0.5 * before_last.v_n);
 }
 
@@ -29,7 +29,7 @@ FrameRates extrapolated_mid_rates(const NavState& last, const NavState& before_l
 
 FrameRates interpolated_mid_rates(const NavState& a, const NavState& b, const LatitudeTerms& a_lat) {
   const double d = 0.5 * (b.pos.lat - a.pos.lat);
-  const Geodetic p{a.pos.lat + d, 0.5 * (a.pos.lon + b.pos.lon), 0.5 * (a.pos.h + b.pos.h)};
+  const Geodetic p{a.pos.lat + d, wrap_longitude(a.pos.lon + 0.5 * longitude_difference(b.pos.lon, a.pos.lon)), 0.5 * (a.pos.h + b.pos.h)};
   return frame_rates(p, shifted(a_lat, a.pos.lat, d), 0.5 * (a.v_n + b.v_n));
 }
 
@@ -61,7 +61,7 @@ Geodetic position_update(const Geodetic& p, const LatitudeTerms& p_lat, const Ve
   out.lat = p.lat + 0.5 * (v_prev.y() + v_cur.y()) * dt / (r0.meridian + h_mid);
   const LatitudeTerms mid = shifted(p_lat, p.lat, 0.5 * (out.lat - p.lat));
   const Radii rm = radii_from_inverse_w(mid.inv_w);
-  out.lon = p.lon + 0.5 * (v_prev.x() + v_cur.x()) * dt / ((rm.normal + h_mid) * mid.cos);
+  out.lon = wrap_longitude(p.lon + 0.5 * (v_prev.x() + v_cur.x()) * dt / ((rm.normal + h_mid) * mid.cos));
   return out;
 }
 

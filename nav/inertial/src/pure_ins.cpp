@@ -30,10 +30,10 @@ std::pair<double, double> VerticalReference::at(double t) {
   return {h, (hb - ha) / (tb - ta)};
 }
 
-void follow_vertical_reference(Strapdown& ins, VerticalReference& reference) {
+void follow_vertical_reference(Strapdown& ins, VerticalReference& reference, const Vec3& antenna_b) {
   NavState st = ins.state();
   const auto [h, vu] = reference.at(st.t);
-  st.pos.h = h;
+  st.pos.h = antenna_b.isZero() ? h : h - (st.q_b_n * antenna_b).z();
   st.v_n.z() = vu;
   ins.set_state(st);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "ldvrig/nav/simulator/imu_synthesis.hpp"
 #include "ldvrig/nav/simulator/vehicle_motion.hpp"
@@ -11,12 +12,12 @@ namespace ldvrig::nav {
 
 namespace {
 
-// Epochs per sample of a sensor running at rate_hz under an IMU at imu_hz; rates must divide.
-long decimation(double imu_hz, double rate_hz, const char* what) {
-  const double ratio = imu_hz / rate_hz;
+// How many samples at slow_hz one sample at fast_hz makes; the rates must divide.
+long decimation(double fast_hz, double slow_hz, const std::string& what) {
+  const double ratio = fast_hz / slow_hz;
   const long n = std::lround(ratio);
-  if (!(rate_hz > 0.0) || n < 1 || std::abs(ratio - static_cast<double>(n)) > 1e-9)
-    throw std::invalid_argument(std::string(what) + " rate must divide the IMU rate");
+  if (!(slow_hz > 0.0) || n < 1 || std::abs(ratio - static_cast<double>(n)) > 1e-9)
+    throw std::invalid_argument(what + ": the slower rate must divide the faster");
   return n;
 }
 
@@ -42,11 +43,20 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
   LdvSimulator ldv(c.ldv, stream_seed(c.seed, 2));
   GnssSimulator gnss(c.gnss, stream_seed(c.seed, 3));
 
-  const long every_ldv = decimation(c.imu_hz, c.ldv.rate_hz, "LDV");
-  const long every_gnss = decimation(c.imu_hz, c.gnss.rate_hz, "DGPS");
-  const long every_truth = decimation(c.imu_hz, c.truth_hz, "truth");
+  // An LDV at the IMU's rate or below it (its rate divides the IMU's), or faster (a multiple of it).
+  const long ldv_per_epoch = c.ldv.rate_hz > c.imu_hz ? decimation(c.ldv.rate_hz, c.imu_hz, "the LDV and IMU rates") : 1;
+  const long every_ldv = ldv_per_epoch > 1 ? 1 : decimation(c.imu_hz, c.ldv.rate_hz, "the IMU and LDV rates");
+  const long every_gnss = decimation(c.imu_hz, c.gnss.rate_hz, "the IMU and DGPS rates");
+  const long every_truth = decimation(c.imu_hz, c.truth_hz, "the IMU and truth rates");
   const long epochs = std::lround(sr.route.duration() * c.imu_hz);
+  if (c.gnss.time_offset_s < 0.0 || c.gnss.time_offset_s * c.imu_hz >= 1.0)
+    throw std::invalid_argument("the DGPS time offset must lie within one IMU interval");
   const bool has_lever_arm = !c.ldv.lever_arm_b.isZero();
+  // The IMU's velocity: the route's (its no-slip point's) less the rotation's about it.
+  const auto imu_velocity = [&](const VehiclePose& p, double at_t) -> Vec3 {
+    if (c.no_slip_point_b.isZero()) return p.v_n;
+    return p.v_n - p.C_b_n * motion.body_rate(at_t).cross(c.no_slip_point_b);
+  };
 
   SimulationSummary summary;
   summary.duration_s = sr.route.duration();
@@ -62,7 +72,7 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
     NavState next;
     next.t = t;
     next.q_b_n = Quat(pose.C_b_n);
-    next.v_n = pose.v_n;
+    next.v_n = imu_velocity(pose, t);
     if (k == 0) {
       next.pos = c.start;
       synth = ImuSynthesizer(next);
@@ -73,16 +83,24 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
     }
     state = next;
 
-    if (k % every_ldv == 0) {
-      const double t_seen = t - c.ldv.delay_s;
-      const VehiclePose seen = c.ldv.delay_s == 0.0 ? pose : motion.at(t_seen);
-      Vec3 v_ldv_n = seen.v_n;
+    // The LDV's samples up to this epoch: every every_ldv-th epoch, or ldv_per_epoch of them in
+    // the interval that ends here (an LDV faster than the IMU).
+    const long samples = ldv_per_epoch > 1 ? (k == 0 ? 1 : ldv_per_epoch) : (k % every_ldv == 0 ? 1 : 0);
+    for (long j = samples - 1; j >= 0; --j) {
+      const double t_sample = t - static_cast<double>(j) / c.ldv.rate_hz;
+      const double t_seen = t_sample - c.ldv.delay_s;
+      const VehiclePose seen = t_seen == t ? pose : motion.at(t_seen);
+      Vec3 v_ldv_n = t_seen == t ? next.v_n : imu_velocity(seen, t_seen);
       if (has_lever_arm) v_ldv_n += seen.C_b_n * motion.body_rate(t_seen).cross(c.ldv.lever_arm_b);
-      sink.ldv(ldv.sample(t, seen.C_m_n.transpose() * v_ldv_n));
+      sink.ldv(ldv.sample(t_sample, seen.C_m_n.transpose() * v_ldv_n));
       ++summary.ldv_samples;
     }
     if (k % every_gnss == 0 && !gnss.in_outage(t)) {
-      sink.gnss(gnss.fix(t, state.pos));
+      // Tagged at its own epoch, of the position a latency before it (trapezoidal from this epoch).
+      const double tag = t + c.gnss.time_offset_s, held = tag - c.gnss.latency_s;
+      const VehiclePose held_pose = held == t ? pose : motion.at(held);
+      const Geodetic imu_at = held == t ? state.pos : displace(state.pos, 0.5 * (state.v_n + imu_velocity(held_pose, held)) * (held - t));
+      sink.gnss(gnss.fix(tag, c.gnss.antenna_b.isZero() ? imu_at : displace(imu_at, held_pose.C_b_n * c.gnss.antenna_b)));
       ++summary.gnss_fixes;
     }
     if (k % every_truth == 0) {

@@ -62,8 +62,15 @@ bool GnssSimulator::in_outage(double t) const {
 }
 
 GnssFix GnssSimulator::fix(double t, const Geodetic& truth) {
-  Vec3 noise(spec_.sigma_horizontal_m * unit_(rng_), spec_.sigma_horizontal_m * unit_(rng_),
-             spec_.sigma_up_m * unit_(rng_));
+  const Vec3 white(spec_.sigma_horizontal_m * unit_(rng_), spec_.sigma_horizontal_m * unit_(rng_), spec_.sigma_up_m * unit_(rng_));
+  Vec3 noise = white;
+  if (spec_.correlation_s > 0.0) {
+    // First-order Gauss-Markov of the same sigma: each fix keeps rho of the last one's error.
+    const double rho = last_t_ ? std::exp(-(t - *last_t_) / spec_.correlation_s) : 0.0;
+    correlated_ = rho * correlated_ + std::sqrt(1.0 - rho * rho) * white;
+    noise = correlated_;
+  }
+  last_t_ = t;
   if (spec_.outlier_fraction > 0.0 && uniform_(rng_) < spec_.outlier_fraction) {
     const double direction = 2.0 * std::numbers::pi * uniform_(rng_);
     noise += spec_.outlier_m * Vec3(std::cos(direction), std::sin(direction), 0.0);

@@ -1,5 +1,7 @@
 #include "ldvrig/nav/velocity_aided/dead_reckoning.hpp"
 
+#include <algorithm>
+
 #include "ldvrig/nav/drive_files/read_ahead.hpp"
 #include "ldvrig/nav/inertial/insmech.hpp"
 
@@ -8,21 +10,35 @@ namespace ldvrig::nav {
 DeadReckoner::DeadReckoner(const NavState& start, const ImuSample& prev_sample, const LdvInstallation& ldv)
     : ldv_(ldv), cur_(start), prev_(start), prev_sample_(prev_sample) {}
 
-void DeadReckoner::update(const ImuSample& s, const LdvSample* ldv) {
+void DeadReckoner::update(const ImuSample& s, std::span<const LdvSample> ldv) {
   const double dt = s.t - cur_.t;
   NavState next;
   next.t = s.t;
   const LatitudeTerms& lat = lat_track_.at(cur_.pos.lat);
   const FrameRates mid = extrapolated_mid_rates(cur_, prev_, lat);
   next.q_b_n = attitude_update(cur_.q_b_n, coned_rotation(prev_sample_, s), mid, dt);
-  const Mat3 C = next.q_b_n.toRotationMatrix();
-  if (ldv != nullptr && ldv->valid) {
-    const double inv_dt = 1.0 / dt;
+  const double inv_dt = 1.0 / dt;
+  const Vec3 rate_b = s.dtheta * inv_dt;
+  // The displacement over the epoch: trapezoidal through the velocity at its start, at each valid
+  // LDV sample inside it (with the attitude at the sample's time), and at its end.
+  Vec3 moved = Vec3::Zero();
+  double last_t = cur_.t;
+  Vec3 last_v = cur_.v_n;
+  for (const LdvSample& x : ldv) {
+    if (!x.valid || x.t <= cur_.t) continue;  // an epoch's own samples only
+    const double w = std::clamp((x.t - cur_.t) * inv_dt, 0.0, 1.0);
+    const Mat3 C = cur_.q_b_n.slerp(w, next.q_b_n).toRotationMatrix();
     const Vec3 accel_b = s.dv * inv_dt + mid.gravity_n.z() * C.row(2).transpose();  // C_n_b g_n; for the delay term only
-    v_b_ = ldv_.velocity_b({ldv->v1, ldv->v2}, s.dtheta * inv_dt, accel_b);
+    v_b_ = ldv_.velocity_b({x.v1, x.v2}, rate_b, accel_b);
+    const Vec3 v = C * v_b_;
+    moved += 0.5 * (last_v + v) * (x.t - last_t);
+    last_t = x.t;
+    last_v = v;
   }
-  next.v_n = C * v_b_;
-  next.pos = position_update(cur_.pos, lat, cur_.v_n, next.v_n, dt);
+  next.v_n = next.q_b_n.toRotationMatrix() * v_b_;
+  moved += 0.5 * (last_v + next.v_n) * (next.t - last_t);
+  const Vec3 mean_v = moved * inv_dt;
+  next.pos = position_update(cur_.pos, lat, mean_v, mean_v, dt);
   prev_ = cur_;
   cur_ = next;
   prev_sample_ = s;
@@ -34,19 +50,19 @@ class LdvDeadReckoning final : public Navigator {
  public:
   LdvDeadReckoning(const std::filesystem::path& dir, const AlignmentResult& a, const LdvInstallation& ldv, DrCounters* counters)
       : dr_(a.state, a.last_sample, ldv), reader_(dir), counters_(counters) {
-    has_next_ = reader_.next(next_);
+    // The samples of the alignment are not dead reckoning's: it starts at rest.
+    while ((has_next_ = reader_.next(next_)) && next_.t <= a.state.t + 1e-6) count(next_);
   }
 
   void update(const ImuSample& s) override {
-    // The LDV sample of this epoch: the latest one not after it (within a microsecond).
-    const LdvSample* sample = nullptr;
+    // The LDV samples of this epoch: those not after it (within a microsecond).
+    epoch_.clear();
     while (has_next_ && next_.t <= s.t + 1e-6) {
-      current_ = next_;
-      sample = &current_;
-      count(current_);
+      epoch_.push_back(next_);
+      count(next_);
       has_next_ = reader_.next(next_);
     }
-    dr_.update(s, sample);
+    dr_.update(s, epoch_);
   }
   const NavState& state() const override { return dr_.state(); }
 
@@ -60,7 +76,8 @@ class LdvDeadReckoning final : public Navigator {
   DeadReckoner dr_;
   ReadAhead<LdvSample> reader_;
   DrCounters* counters_;
-  LdvSample next_, current_;
+  LdvSample next_;
+  std::vector<LdvSample> epoch_;
   bool has_next_ = false;
 };
 

@@ -33,8 +33,9 @@ std::vector<GnssOutage> gaps_in(const std::vector<GnssFix>& fixes, double min_ga
   return gaps;
 }
 
-NavigatorFactory integrated_navigator(const std::filesystem::path& dir, CalibrationOptions options,
+NavigatorFactory integrated_navigator(const std::filesystem::path& dir, const CalibrationOptions& navigation,
                                       const std::vector<GnssOutage>& outages, std::shared_ptr<CalibrationResult> result) {
+  CalibrationOptions options = navigation;
   options.report_track = options.bridge_outages = true;
   const NavigatorFactory filter = ldv_calibration_navigator(dir, options, std::move(result));
   return [filter, outages](const AlignmentResult& a, const DriveReferences& refs) {
@@ -47,6 +48,7 @@ NavigatorFactory integrated_navigator(const std::filesystem::path& dir, Calibrat
       std::shared_ptr<DriveReferences> refs;
       std::unique_ptr<Navigator> inner;
       void update(const ImuSample& s) override { inner->update(s); }
+      void imu_gap(const ImuGap& g) override { inner->imu_gap(g); }
       const NavState& state() const override { return inner->state(); }
       void finish() override { inner->finish(); }
     };

@@ -1,5 +1,6 @@
 #include "ldvrig/nav/velocity_aided/ldv_calibration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -11,18 +12,12 @@
 
 namespace ldvrig::nav {
 
-double chi_square_quantile(int k, double z) {
-  const double a = 2.0 / (9.0 * k);
-  const double c = 1.0 - a + z * std::sqrt(a);
-  return k * c * c * c;
-}
-
 namespace {
 
 using MatX = Eigen::MatrixXd;
 using VecX = Eigen::VectorXd;
-// Three rows over the states, without a heap allocation (the most states: 12 + 3 + 1 + 3 + 1 + 3).
-constexpr int kMaxStates = 23;
+// Three rows over the states, without a heap allocation (the most states: 12 + 3 + 1 + 3 + 1 + 3 + 3 + 3).
+constexpr int kMaxStates = 29;
 using Rows3 = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor, 3, kMaxStates>;
 using namespace ins_state;
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -31,11 +26,16 @@ constexpr double kTrackModelVar = 1e-3 * 1e-3;  // m^2: the track's position at 
 constexpr double kHeldAcceleration = 2.0;       // m/s^2: how far the velocity may change while held
 constexpr double kLostAfterS = 10.0;            // every fix refused this long: the filter has lost the DGPS
 constexpr double kRestartVelocityVar = 0.5 * 0.5;
+constexpr double kRestartParameterWidening = 10.0;  // the LDV parameters' sigma after a restart, times
+constexpr double kGapAngularAccel = 0.1;        // rad/s^2: how fast the rates may change unseen in an IMU gap
+constexpr double kGapJerk = 2.0;                // m/s^3: the same for the specific force
+constexpr double kSecondsPerHour = 3600.0;
+constexpr double kWhiteShare = 0.1;  // with Gauss-Markov DGPS noise: a white floor of this share of its sigma
 
 // Where each state lives in the state vector.
 struct Layout {
   int phi_mz = kCount, dtheta = kCount + 1;
-  int scale = -1, lever_arm = -1, delay = -1;
+  int scale = -1, lever_arm = -1, delay = -1, antenna = -1, gnss = -1;
   int track = -1;  // the LDV track's position error, east, north, up (m)
   int n = kCount + 3;
   explicit Layout(const CalibrationOptions& o) {
@@ -45,6 +45,14 @@ struct Layout {
       n += 3;
     }
     if (o.estimate_delay) delay = n++;
+    if (o.estimate_antenna) {
+      antenna = n;
+      n += 3;
+    }
+    if (o.gnss_correlation_s > 0.0) {
+      gnss = n;
+      n += 3;
+    }
     track = n;
     n += 3;
   }
@@ -113,12 +121,14 @@ class LdvCalibrationFilter final : public Navigator {
                        const CalibrationOptions& o, std::shared_ptr<CalibrationResult> result)
       : o_(o), layout_(o), ins_(a.state, a.last_sample), vertical_(DriveReferences{refs.gnss, {}}),
         fixes_(refs.gnss), ldv_reader_(dir), result_(std::move(result)), prev_sample_(a.last_sample),
-        gyro_bias_(a.gyro_bias), accel_bias_(a.accel_bias) {
+        gyro_bias_(a.gyro_bias), accel_bias_(a.accel_bias), antenna_b_(o.gnss_antenna_b) {
       // The track starts at the end of the alignment: the samples before it are not its.
     do has_ldv_ = ldv_reader_.next(next_ldv_);
     while (has_ldv_ && next_ldv_.t < a.state.t - 1e-6);
     assumed_.theta_d = o.theta_d;
     if (o.fixed_ldv) assumed_ = *o.fixed_ldv;
+    assumed_.no_slip_point_b = o.no_slip_point_b;
+    gnss_var_ = refs.gnss.front().sigma_enu.cwiseAbs2();
     installed_ = InstalledLdv(assumed_);
     init_covariance(a);
     track_.anchor = a.state.pos;
@@ -135,8 +145,9 @@ class LdvCalibrationFilter final : public Navigator {
   void update(const ImuSample& raw) override {
     const double dt = raw.t - ins_.state().t;
     const ImuSample s = without_biases(raw, gyro_bias_, accel_bias_, dt);
+    const Quat q_before = ins_.state().q_b_n;
     ins_.update(s);
-    follow_vertical_reference(ins_, vertical_);
+    follow_vertical_reference(ins_, vertical_, antenna_b_);
     const NavState& st = ins_.state();
 
     track_maneuvers(st);
@@ -145,13 +156,15 @@ class LdvCalibrationFilter final : public Navigator {
     if (cov_elapsed_ >= o_.covariance_interval_s - 1e-9) propagate_covariance();
 
     // Kinematic acceleration from the accelerometers (Coriolis, 1e-3 m/s^2, left out).
-    accumulate_ldv(s, dt, st.q_b_n * s.dv / dt + Vec3(0.0, 0.0, -ellipsoid_at(ins_.latitude_terms(), st.pos.h).gravity));
-    while (next_fix_ < fixes_.size() && fixes_[next_fix_].t <= st.t + 0.5 * dt) {
-      const GnssFix& fix = fixes_[next_fix_++];
+    accumulate_ldv(s, dt, q_before, st.q_b_n * s.dv / dt + Vec3(0.0, 0.0, -ellipsoid_at(ins_.latitude_terms(), st.pos.h).gravity));
+    // A fix at the first epoch at or after the time it holds (its tag less the receiver's latency).
+    while (next_fix_ < fixes_.size() && fixes_[next_fix_].t - o_.gnss_latency_s <= st.t + 1e-6) {
+      GnssFix fix = fixes_[next_fix_++];
+      fix.t -= o_.gnss_latency_s;
       if (fix.t >= last_update_t_ + o_.update_interval_s - 0.5 * dt) dgps_update(fix);
     }
     // No fix this interval and none due: an outage.
-    const bool fix_due = next_fix_ < fixes_.size() && fixes_[next_fix_].t <= st.t + o_.max_interval_s;
+    const bool fix_due = next_fix_ < fixes_.size() && fixes_[next_fix_].t - o_.gnss_latency_s <= st.t + o_.max_interval_s;
     if (o_.bridge_outages && !fix_due && st.t >= last_update_t_ + o_.update_interval_s - 0.5 * dt) bridge_update(st.t);
     prev_sample_ = s;
     if (o_.report_track) {
@@ -178,6 +191,18 @@ class LdvCalibrationFilter final : public Navigator {
     if (layout_.lever_arm >= 0)
       P_.block(layout_.lever_arm, layout_.lever_arm, 3, 3).diagonal().setConstant(o_.prior_lever_arm_m * o_.prior_lever_arm_m);
     if (layout_.delay >= 0) P_(layout_.delay, layout_.delay) = o_.prior_delay_s * o_.prior_delay_s;
+    if (layout_.antenna >= 0) {
+      // The start was placed from the fixes with the assumed lever arm: its position's error is
+      // C dl (east, north), the lever arm's error carried into it.
+      const int l = layout_.antenna;
+      P_.block(l, l, 3, 3).diagonal().setConstant(o_.prior_antenna_m * o_.prior_antenna_m);
+      const Eigen::Matrix<double, 2, 3> C_en = a.state.q_b_n.toRotationMatrix().topRows<2>();
+      P_.block(kPosition, l, 2, 3) = C_en * P_.block(l, l, 3, 3);
+      P_.block(l, kPosition, 3, 2) = P_.block(kPosition, l, 2, 3).transpose();
+      P_.block(kPosition, kPosition, 2, 2) += C_en * P_.block(l, l, 3, 3) * C_en.transpose();
+    }
+    if (layout_.gnss >= 0) P_.block(layout_.gnss, layout_.gnss, 3, 3).diagonal() = gnss_var_;
+    prior_ = P_.diagonal();
     start_track_at_ins(std::pow(0.05, 2));
   }
 
@@ -190,6 +215,15 @@ class LdvCalibrationFilter final : public Navigator {
     P_.middleRows(t, 2) = P_.middleRows(kPosition, 2);
     P_.middleCols(t, 2) = P_.middleCols(kPosition, 2);
     P_(t + 2, t + 2) = up_variance;
+    if (layout_.antenna >= 0) {
+      // The INS's height is the antenna's less (C l)_z with the assumed l: the track's height
+      // error is (C dl)_z, and nothing vertical observes the lever arm's vertical part.
+      const int l = layout_.antenna;
+      const Eigen::RowVector3d c_up = ins_.state().q_b_n.toRotationMatrix().row(2);
+      P_.row(t + 2) = c_up * P_.middleRows(l, 3);
+      P_.col(t + 2) = P_.row(t + 2).transpose();
+      P_(t + 2, t + 2) = up_variance + c_up * P_.block(l, l, 3, 3) * c_up.transpose();
+    }
     track_.reanchor(ins_.state().pos);
   }
 
@@ -262,18 +296,50 @@ class LdvCalibrationFilter final : public Navigator {
     P_ = scratch_;
     P_.leftCols<kMoving>() = scratch_.leftCols<kCount>().lazyProduct(phi_moving.transpose());
     P_.middleCols(t, 3) += scratch_.lazyProduct(track_.h_step.transpose());
+    // The DGPS error decays by phi and is driven to keep its variance (Phi's rows for it: phi I).
+    const double gnss_phi = layout_.gnss >= 0 ? std::exp(-dt / o_.gnss_correlation_s) : 1.0;
+    if (layout_.gnss >= 0) {
+      P_.middleRows(layout_.gnss, 3) *= gnss_phi;
+      P_.middleCols(layout_.gnss, 3) *= gnss_phi;
+      P_.block(layout_.gnss, layout_.gnss, 3, 3).diagonal() += gnss_var_ * (1.0 - gnss_phi * gnss_phi);
+      gnss_error_ *= gnss_phi;
+    }
     if (o_.smoother) {
       MatX Phi = MatX::Identity(layout_.n, layout_.n);
       Phi.topLeftCorner<kCount, kCount>() = Phi_ins;
       Phi.middleRows(t, 3) += track_.h_step;
+      if (layout_.gnss >= 0) Phi.block(layout_.gnss, layout_.gnss, 3, 3) *= gnss_phi;
       transition_since_update_ = Phi * transition_since_update_;
     }
-    P_.topLeftCorner<kCount, kCount>() +=
-        ins_process_noise(o_.imu.arw_deg_rth * kDeg / 60.0, o_.imu.vrw_ug_rthz * 1e-6 * kStandardGravity, dt);
+    P_.topLeftCorner<kCount, kCount>() += ins_process_noise(o_.imu, dt);
+    add_parameter_drift(dt);
     P_.block<3, 3>(layout_.track, layout_.track) += track_noise(dt);
     track_.h_step.setZero();
     cov_force_.setZero();
     cov_elapsed_ = 0.0;
+  }
+
+  // The LDV parameters' random walk (known ones stay known).
+  void add_parameter_drift(double dt) {
+    if (o_.fixed_ldv) return;
+    const double angle = o_.ldv_angle_rw_deg_rth * kDeg, angle_var = angle * angle * dt / kSecondsPerHour;
+    P_(layout_.phi_mz, layout_.phi_mz) += angle_var;
+    P_(layout_.dtheta, layout_.dtheta) += angle_var;
+    P_(layout_.dtheta + 1, layout_.dtheta + 1) += angle_var;
+    if (layout_.scale >= 0) P_(layout_.scale, layout_.scale) += o_.ldv_scale_rw_rth * o_.ldv_scale_rw_rth * dt / kSecondsPerHour;
+  }
+
+  // An IMU gap: what the bridge's interpolated increments may have missed (see the header).
+  void imu_gap(const ImuGap& gap) override {
+    const double l = gap.length_s;
+    const double angle = 0.5 * kGapAngularAccel * l * l, velocity = 0.5 * kGapJerk * l * l, position = kGapJerk * l * l * l / 6.0;
+    for (int k = 0; k < 3; ++k) P_(kAttitude + k, kAttitude + k) += angle * angle;
+    for (int k = 0; k < 2; ++k) {
+      P_(kVelocity + k, kVelocity + k) += velocity * velocity;
+      P_(kPosition + k, kPosition + k) += position * position;
+    }
+    // A long gap ends a segment: the track, integrated with the bridged attitude, starts afresh.
+    if (gap.long_gap) track_.longest_hold = std::max(track_.longest_hold, gap.length_s);
   }
 
   // The probes' white noise integrated into the track (through the model's inverse, forward and
@@ -286,15 +352,19 @@ class LdvCalibrationFilter final : public Navigator {
     return C * probe_var_m.asDiagonal() * C.transpose() + Mat3::Identity() * (o_.ldv_model_mps_rthz * o_.ldv_model_mps_rthz * dt);
   }
 
-  void accumulate_ldv(const ImuSample& s, double dt, const Vec3& accel_n) {
+  // The LDV samples up to this epoch into the track, each rotated with the attitude at its own
+  // time (interpolated over the epoch from q_before).
+  void accumulate_ldv(const ImuSample& s, double dt, const Quat& q_before, const Vec3& accel_n) {
     while (has_ldv_ && next_ldv_.t <= s.t + 1e-6) {
       const LdvSample x = next_ldv_;
-        has_ldv_ = ldv_reader_.next(next_ldv_);
+      has_ldv_ = ldv_reader_.next(next_ldv_);
       if (!x.valid) {
         track_.hold(x.t);
         continue;
       }
-      const LdvVelocity lv = installed_.velocity_with_jacobian({x.v1, x.v2}, ins_.state().q_b_n.toRotationMatrix(), s.dtheta / dt, accel_n);
+      const double w = std::clamp(1.0 - (s.t - x.t) / dt, 0.0, 1.0);
+      const Mat3 C = w == 1.0 ? ins_.state().q_b_n.toRotationMatrix() : q_before.slerp(w, ins_.state().q_b_n).toRotationMatrix();
+      const LdvVelocity lv = installed_.velocity_with_jacobian({x.v1, x.v2}, C, s.dtheta / dt, accel_n);
       const LdvVelocityJacobian& j = lv.jacobian;
       Rows3 h = Rows3::Zero(3, layout_.n);
       h.block<3, 3>(0, kAttitude) = j.attitude;
@@ -333,19 +403,28 @@ class LdvCalibrationFilter final : public Navigator {
 
   // Every fix refused for kLostAfterS: the filter has lost the DGPS (its errors grew past what
   // its covariance says, e.g. from an LDV unlike its model). Take the position from the fix,
-  // loosen the velocity, and go on; the calibration says so.
+  // reopen the covariance (see the header), and go on; the calibration says so.
   void restart_from(const GnssFix& fix) {
     NavState st = ins_.state();
-    st.pos.lat = fix.pos.lat;
-    st.pos.lon = fix.pos.lon;
+    const Geodetic imu = displace(fix.pos, -(st.q_b_n * antenna_b_));
+    st.pos.lat = imu.lat;
+    st.pos.lon = imu.lon;
     ins_.set_state(st);
-    for (int k : {kPosition, kPosition + 1, kVelocity, kVelocity + 1}) {
+    VecX reopened = VecX::Constant(layout_.n, -1.0);  // the new variance, where one is reopened
+    reopened.segment<3>(kAttitude) = prior_.segment<3>(kAttitude);
+    reopened(kPosition) = fix.sigma_enu.x() * fix.sigma_enu.x();
+    reopened(kPosition + 1) = fix.sigma_enu.y() * fix.sigma_enu.y();
+    reopened.segment<2>(kVelocity).setConstant(kRestartVelocityVar);
+    reopened.segment<3>(kGyroBias) = prior_.segment<3>(kGyroBias);
+    reopened.segment<2>(kAccelBias) = prior_.segment<2>(kAccelBias);
+    for (int k = kCount; k < layout_.track; ++k)
+      reopened(k) = std::min(prior_(k), P_(k, k) * kRestartParameterWidening * kRestartParameterWidening);
+    for (int k = 0; k < layout_.track; ++k) {
+      if (reopened(k) < 0.0) continue;
       P_.row(k).setZero();
       P_.col(k).setZero();
+      P_(k, k) = reopened(k);
     }
-    P_(kPosition, kPosition) = fix.sigma_enu.x() * fix.sigma_enu.x();
-    P_(kPosition + 1, kPosition + 1) = fix.sigma_enu.y() * fix.sigma_enu.y();
-    P_(kVelocity, kVelocity) = P_(kVelocity + 1, kVelocity + 1) = kRestartVelocityVar;
     start_track_at_ins(fix.sigma_enu.z() * fix.sigma_enu.z());
     ++result_->restarts;
     first_refused_t_.reset();
@@ -362,23 +441,46 @@ class LdvCalibrationFilter final : public Navigator {
     MatX R = MatX::Zero(rows, rows);
     const Vec3 sg = fix.sigma_enu.cwiseAbs2();
     const int ip = 0, il = 2;
-    z.segment<2>(ip) = enu_offset(fix.pos, ins_.state().pos).head<2>();
+    // The fix holds the position of fix.t, up to an IMU interval ago: the INS and the track are
+    // taken back to it along their velocities.
+    const double lag = ins_.state().t - fix.t;
+    // The fix is of the antenna, C l from the IMU: with the attitude's error phi, C l moves by
+    // (C l) x phi, and with the lever arm's (truth minus assumed) by -C dl.
+    const Mat3 C = ins_.state().q_b_n.toRotationMatrix();
+    const Vec3 antenna_n = C * antenna_b_;
+    const Mat3 antenna_attitude = skew(antenna_n);
+    // With a Gauss-Markov DGPS error the fix is the truth plus it plus a white floor: the
+    // estimate is taken out, its error is a state (H = -I), R holds the floor only.
+    const bool markov = layout_.gnss >= 0;
+    const Vec3 white = markov ? Vec3(sg * kWhiteShare * kWhiteShare) : sg;
+    z.segment<2>(ip) = enu_offset(fix.pos, ins_.state().pos).head<2>() + antenna_n.head<2>() - ins_.state().v_n.head<2>() * lag +
+                       gnss_error_.head<2>();
     for (int k = 0; k < 2; ++k) {
       H(ip + k, kPosition + k) = 1.0;
-      R(ip + k, ip + k) = sg[k];
+      if (markov) H(ip + k, layout_.gnss + k) = -1.0;
+      R(ip + k, ip + k) = white[k];
     }
+    H.block(ip, kAttitude, 2, 3) = antenna_attitude.topRows<2>();
+    if (layout_.antenna >= 0) H.block(ip, layout_.antenna, 2, 3) = -C.topRows<2>();
     if (with_ldv) {
-      z.segment<3>(il) = enu_offset(fix.pos, track_.position());
+      // The track is where its last sample left it, which may be before or after the fix.
+      z.segment<3>(il) = enu_offset(fix.pos, track_.position()) + antenna_n - track_.prev_v * (track_.prev_t - fix.t) + gnss_error_;
+      H.block(il, kAttitude, 3, 3) = antenna_attitude;
+      if (layout_.antenna >= 0) H.block(il, layout_.antenna, 3, 3) = -C;
       for (int k = 0; k < 3; ++k) {
         H(il + k, layout_.track + k) = 1.0;
-        R(il + k, il + k) = sg[k] + kTrackModelVar;
-        if (k < 2) R(ip + k, il + k) = R(il + k, ip + k) = sg[k];
+        if (markov) H(il + k, layout_.gnss + k) = -1.0;
+        R(il + k, il + k) = white[k] + kTrackModelVar;
+        if (k < 2) R(ip + k, il + k) = R(il + k, ip + k) = white[k];
       }
     }
+    if (markov) gnss_var_ = sg;  // the Gauss-Markov process's variance: the fixes' own
+    const MatX S_ins = H.topRows<2>() * P_ * H.topRows<2>().transpose() + R.topLeftCorner<2, 2>();
     if (!update_with(H, z, R, fix.t, with_ldv)) {
       if (!with_ldv) ++result_->rejected_fixes;
       return false;
     }
+    track_whiteness(fix.t, Eigen::Vector2d(z(ip) / std::sqrt(S_ins(0, 0)), z(ip + 1) / std::sqrt(S_ins(1, 1))));
     return true;
   }
 
@@ -461,8 +563,22 @@ class LdvCalibrationFilter final : public Navigator {
     if (layout_.scale >= 0) assumed_.errors.scale += x(layout_.scale);
     if (layout_.lever_arm >= 0) assumed_.lever_arm_b += x.segment<3>(layout_.lever_arm);
     if (layout_.delay >= 0) assumed_.delay_s += x(layout_.delay);
+    if (layout_.antenna >= 0) antenna_b_ += x.segment<3>(layout_.antenna);
+    if (layout_.gnss >= 0) gnss_error_ += x.segment<3>(layout_.gnss);
     installed_ = InstalledLdv(assumed_);
     track_.moved -= x.segment<3>(layout_.track);
+  }
+
+  // Pairs of consecutive accepted updates (one update interval apart) into the innovations'
+  // lag-one autocorrelation.
+  void track_whiteness(double t, const Eigen::Vector2d& e) {
+    if (last_innovation_ && t - last_innovation_->first < 1.5 * o_.update_interval_s) {
+      innovation_products_ += e.dot(last_innovation_->second);
+      innovation_squares_ += 0.5 * (e.squaredNorm() + last_innovation_->second.squaredNorm());
+      result_->innovation_pairs += 1;
+      result_->innovation_autocorrelation = innovation_squares_ > 0.0 ? innovation_products_ / innovation_squares_ : 0.0;
+    }
+    last_innovation_ = {t, e};
   }
 
   double sigma(int i) const { return i >= 0 ? std::sqrt(P_(i, i)) : 0.0; }
@@ -482,6 +598,10 @@ class LdvCalibrationFilter final : public Navigator {
     r.lever_arm_b = assumed_.lever_arm_b;
     if (layout_.lever_arm >= 0)
       r.sigma_lever_arm = Vec3(sigma(layout_.lever_arm), sigma(layout_.lever_arm + 1), sigma(layout_.lever_arm + 2));
+    r.gnss_antenna_b = antenna_b_;
+    r.gnss_error = gnss_error_;
+    if (layout_.antenna >= 0)
+      r.sigma_gnss_antenna = Vec3(sigma(layout_.antenna), sigma(layout_.antenna + 1), sigma(layout_.antenna + 2));
     r.delay_s = assumed_.delay_s;
     r.sigma_delay_s = sigma(layout_.delay);
     r.gyro_bias = gyro_bias_;
@@ -503,11 +623,18 @@ class LdvCalibrationFilter final : public Navigator {
   ImuSample prev_sample_;
 
   Vec3 gyro_bias_, accel_bias_;
+  Vec3 antenna_b_;  // the GNSS antenna from the IMU in b, as assumed
+  Vec3 gnss_error_ = Vec3::Zero();  // m, ENU: the Gauss-Markov DGPS error as estimated
+  Vec3 gnss_var_;                   // m^2: its variance, the fixes' sigma squared
+  // The whiteness of the innovations: the last accepted update's normalized INS rows, and sums.
+  std::optional<std::pair<double, Eigen::Vector2d>> last_innovation_;
+  double innovation_products_ = 0.0, innovation_squares_ = 0.0;
   MatX scratch_;  // propagate_covariance's Phi P, kept to spare an allocation every 0.1 s
   LdvInstallation assumed_;
   InstalledLdv installed_{assumed_};  // assumed_'s constant terms, made anew when an update moves it
   NavState output_;  // with report_track: the INS state at the track's position
   MatX P_;
+  VecX prior_;  // P's diagonal at the start: what a restart reopens to
 
   double maneuver_t_ = 0.0, maneuver_yaw_ = 0.0, maneuver_speed_ = 0.0;
 

@@ -11,7 +11,8 @@ InstalledLdv::InstalledLdv(const LdvInstallation& ldv)
     : ldv_(ldv),
       model_(ldv.errors, ldv.theta_d),
       C_m_b_(rot_z(ldv.errors.phi_mz)),
-      beam_plane_b_(C_m_b_ * Eigen::Vector3d(0.0, 1.0, 1.0).asDiagonal() * C_m_b_.transpose()) {}
+      beam_plane_b_(C_m_b_ * Eigen::Vector3d(0.0, 1.0, 1.0).asDiagonal() * C_m_b_.transpose()),
+      lateral_b_(Mat3::Identity() - beam_plane_b_) {}
 
 InstalledLdv::Frame InstalledLdv::frame(const ProbeSpeeds& speeds) const {
   const Vec2 v_yz = model_.velocity_m(speeds);
@@ -24,11 +25,14 @@ Vec3 InstalledLdv::body_velocity_rate_b(const Vec3& v_b, const Vec3& rate_b, con
   return beam_plane_b_ * (accel_b - rate_b.cross(v_b));
 }
 
-// The LDV point moves at v_imu + w x l, but the beams see only its Y_m-Z_m part: the IMU's own
-// lateral speed is zero (no side slip), so only that part of w x l is removed. The output is
-// delay_s old: add delay_s times the rate of change of the body-frame velocity.
+// The LDV point moves at v_imu + w x l, but the beams see only its Y_m-Z_m part, so only that
+// part of w x l is removed. Across the beam plane the vehicle does not slip at its no-slip point r:
+// there v_imu + w x r has no lateral part, so the IMU's lateral speed is that of -(w x r) (zero for
+// an IMU on the rear axle). The output is delay_s old: add delay_s times the rate of change of the
+// body-frame velocity.
 Vec3 InstalledLdv::imu_velocity_b(const Vec3& v_b, const Vec3& rate_b, const Vec3& accel_b) const {
-  return v_b - beam_plane_b_ * rate_b.cross(ldv_.lever_arm_b) + ldv_.delay_s * body_velocity_rate_b(v_b, rate_b, accel_b);
+  return v_b - beam_plane_b_ * rate_b.cross(ldv_.lever_arm_b) - lateral_b_ * rate_b.cross(ldv_.no_slip_point_b) +
+         ldv_.delay_s * body_velocity_rate_b(v_b, rate_b, accel_b);
 }
 
 Vec3 InstalledLdv::velocity_b(const ProbeSpeeds& speeds, const Vec3& rate_b, const Vec3& accel_b) const {

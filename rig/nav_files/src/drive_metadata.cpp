@@ -23,11 +23,19 @@ constexpr int kDriveFormatVersion = 1;
 constexpr double kMaxGyroBiasDegH = 100.0, kMaxAccelBiasUg = 10000.0;
 constexpr double kUg = 9.80665e-6;
 
-// A key that holds three numbers, each within +-max (in unit).
-nav::Vec3 vector3_in(const nlohmann::json& j, const char* key, double max, const std::filesystem::path& path, const char* unit,
+// A key (a path: "gnss.antenna_m") that holds three numbers, each within +-max (in unit).
+nav::Vec3 vector3_in(const nlohmann::json& j, const std::string& key, double max, const std::filesystem::path& path, const char* unit,
                      const char* meaning) {
-  if (!j.contains(key)) throw InputError(fmt::format("{}: key '{}' is missing ({})", path.string(), key, meaning));
-  const nlohmann::json& l = j[key];
+  const nlohmann::json* at = &j;
+  for (std::size_t from = 0; at != nullptr;) {
+    const std::size_t dot = key.find('.', from);
+    const std::string part = key.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
+    at = at->is_object() && at->contains(part) ? &(*at)[part] : nullptr;
+    if (dot == std::string::npos) break;
+    from = dot + 1;
+  }
+  if (at == nullptr) throw InputError(fmt::format("{}: key '{}' is missing ({})", path.string(), key, meaning));
+  const nlohmann::json& l = *at;
   if (!l.is_array() || l.size() != 3 || !l[0].is_number() || !l[1].is_number() || !l[2].is_number())
     throw InputError(fmt::format("{}: key '{}' must be an array of 3 numbers ({})", path.string(), key, meaning));
   for (const auto& x : l)
@@ -54,7 +62,9 @@ const std::vector<std::string> kDriveJsonKeys{
     "truth.ldv.delay_s", "truth.ldv.noise_mps", "truth.ldv.dropout_fraction",
     "truth.imu.gyro_bias_deg_h", "truth.imu.accel_bias_ug", "truth.imu.arw_deg_rth", "truth.imu.vrw_ug_rthz",
     "truth.gnss.sigma_horizontal_m", "truth.gnss.sigma_up_m", "truth.gnss.outages", "truth.gnss.outlier_fraction",
-    "truth.gnss.outlier_m",
+    "truth.gnss.outlier_m", "truth.gnss.time_offset_s", "truth.gnss.latency_s",
+    "truth.gnss.correlation_s",
+    "gnss.antenna_m", "vehicle.no_slip_point_m",
     "truth.route.duration_s", "truth.route.distance_m", "truth.route.max_displacement_m", "truth.route.speed_scale",
     "truth.route.initial_yaw_deg", "truth.route.start.lat_deg", "truth.route.start.lon_deg", "truth.route.start.h_m"};
 
@@ -66,9 +76,11 @@ constexpr int kCalibFormatVersion = 2;
 const std::vector<std::string> kCalibJsonKeys{
     "format", "format_version", "phi_mz_deg", "dtheta1_deg", "dtheta2_deg", "scale", "lever_arm_m", "delay_s",
     "sigma_phi_mz_deg", "sigma_dtheta1_deg", "sigma_dtheta2_deg", "sigma_scale", "sigma_lever_arm_m", "sigma_delay_s",
+    "gnss_antenna_m", "sigma_gnss_antenna_m",
     // calibrate
     "estimator", "forward_filter.*", "gyro_bias_deg_h", "sigma_gyro_bias_deg_h", "accel_bias_ug", "sigma_accel_bias_ug",
     "updates", "rejected_fixes", "ldv_rows_skipped", "ldv_rows_rejected", "restarts", "outage_restarts", "maneuvers.*",
+    "innovation_autocorrelation",
     "options.*", "warnings", "calibrated", "software.*", "drive", "navigation.*", "convergence_csv",
     // the FAT
     "phi_mz_note", "provenance.*"};
@@ -127,6 +139,8 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
       {"format_version", kDriveFormatVersion},
       {"generator", {{"software", software_json()}, {"command_line", command_line}, {"scenario", c.name}, {"seed", c.seed}}},
       {"static_s", c.static_s},
+      {"gnss", {{"antenna_m", vec_json(c.gnss.antenna_b, 1.0)}}},
+      {"vehicle", {{"no_slip_point_m", vec_json(c.no_slip_point_b, 1.0)}}},
       {"rates_hz", {{"imu", c.imu_hz}, {"ldv", c.ldv.rate_hz}, {"gnss", c.gnss.rate_hz}, {"truth", c.truth_hz}}},
       {"ldv", {{"theta_d_deg", c.ldv.theta_d / kDeg}, {"wavelength_m", nav::kWavelengthM},
                {"convention", "dtheta_i = theta_i - theta_d; C_m_b = Rz(phi_mz) (see docs/conventions.md)"}}},
@@ -137,7 +151,9 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
                  {"arw_deg_rth", c.imu.arw_deg_rth},
                  {"vrw_ug_rthz", c.imu.vrw_ug_rthz}}},
         {"gnss", {{"sigma_horizontal_m", c.gnss.sigma_horizontal_m}, {"sigma_up_m", c.gnss.sigma_up_m},
-                  {"outages", outages}, {"outlier_fraction", c.gnss.outlier_fraction}, {"outlier_m", c.gnss.outlier_m}}},
+                  {"outages", outages}, {"outlier_fraction", c.gnss.outlier_fraction}, {"outlier_m", c.gnss.outlier_m},
+                  {"time_offset_s", c.gnss.time_offset_s}, {"latency_s", c.gnss.latency_s},
+                  {"correlation_s", c.gnss.correlation_s}}},
         {"route", {{"duration_s", s.duration_s}, {"distance_m", s.distance_m},
                    {"max_displacement_m", s.max_displacement_m}, {"speed_scale", c.speed_scale},
                    {"initial_yaw_deg", c.initial_yaw_deg},
@@ -164,6 +180,11 @@ DriveInfo read_drive_info(const std::filesystem::path& dir) {
   // Open at both ends: at 0 or 90 deg the probes see no forward speed, and the model divides by it.
   info.theta_d = number_in(j, "ldv.theta_d_deg", info.theta_d / kDeg, 1.0, 89.0, file, " deg") * kDeg;
   number_in(j, "ldv.wavelength_m", nav::kWavelengthM, 1e-7, 1e-5, file, " m");
+  if (has_key(j, "rates_hz.imu", file)) info.imu_rate_hz = number_in(j, "rates_hz.imu", std::nullopt, 1.0, 100000.0, file, " Hz");
+  const char* in_b = "x, y, z in m from the IMU, in its frame b (x right, y forward, z up)";
+  if (has_key(j, "gnss.antenna_m", file)) info.gnss_antenna_b = vector3_in(j, "gnss.antenna_m", kMaxLeverArmM, file, "m", in_b);
+  if (has_key(j, "vehicle.no_slip_point_m", file))
+    info.no_slip_point_b = vector3_in(j, "vehicle.no_slip_point_m", kMaxLeverArmM, file, "m", in_b);
   info.ldv_rate_hz = number_in(j, "rates_hz.ldv", info.ldv_rate_hz, 1.0, 100000.0, file, " Hz");
   if (has_key(j, "truth.ldv", file)) {
     nav::LdvErrors e;

@@ -32,12 +32,18 @@ nlohmann::json nav_run_json(const nav::NavRunResult& r, const std::filesystem::p
         {"pitch_deg", e.pitch / kDeg}, {"roll_deg", e.roll / kDeg}, {"yaw_deg", e.yaw / kDeg},
         {"sigma_enu_deg", {sd.x(), sd.y(), sd.z()}},
         {"gyro_bias_deg_h", {gb.x(), gb.y(), gb.z()}},
-        {"accel_bias_ug", {ab.x(), ab.y(), ab.z()}}}},
+        {"accel_bias_ug", {ab.x(), ab.y(), ab.z()}},
+        {"motion_t_s", r.alignment.motion_t ? nlohmann::json(*r.alignment.motion_t) : nlohmann::json(nullptr)},
+        {"refused_zupts", r.alignment.refused_zupts}}},
       {"duration_s", r.duration_s},
       {"distance_m", r.distance_m},
       {"max_horizontal_error_m", r.vs_dgps.max_horizontal_m},
       {"max_altitude_error_m", r.vs_dgps.max_altitude_m},
       {"dgps_epochs_compared", r.vs_dgps.epochs},
+      {"imu_gaps",
+       {{"nominal_interval_s", r.imu_gaps.nominal_interval_s}, {"max_bridged_s", r.imu_gaps.max_bridged_s},
+        {"gaps", r.imu_gaps.gaps}, {"long_gaps", r.imu_gaps.long_gaps}, {"accumulated", r.imu_gaps.accumulated},
+        {"longest_s", r.imu_gaps.longest_s}, {"total_s", r.imu_gaps.total_s}}},
   };
   if (r.vs_truth) {
     j["max_horizontal_error_truth_m"] = r.vs_truth->max_horizontal_m;

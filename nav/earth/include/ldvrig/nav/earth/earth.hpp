@@ -99,6 +99,11 @@ Vec3 earth_rate_n(double lat);
 // Rotation of n relative to e caused by moving over the curved Earth at v_n (ENU).
 Vec3 transport_rate_n(const Geodetic& p, const Vec3& v_n);
 
+// Longitude in (-pi, pi]: a drive across the 180th meridian goes from +pi to -pi.
+double wrap_longitude(double lon);
+// b - a the short way round, in (-pi, pi].
+double longitude_difference(double b, double a);
+
 // East, north, up offset of b relative to a, in m, on the local tangent at a (small offsets).
 Vec3 enu_offset(const Geodetic& a, const Geodetic& b);
 

@@ -6,8 +6,10 @@
 //   phi'   = -w_in x phi + dw_in(dv, dp) - C_b_n eps
 //   dv_EN' = [f_n x phi + C_b_n[:, xy] nabla - (2 w_ie + w_en) x dv - (2 dw_ie + dw_en) x v]_EN
 //   dp_EN' = dv_EN
-//   eps' = 0, nabla' = 0 (random constants); gyro and accelerometer white noise drive phi and dv.
+//   eps' = w_eps, nabla' = w_nabla (the bias instability's driving noise, imu_spec.hpp); gyro and
+//   accelerometer white noise drive phi and dv.
 #include "ldvrig/nav/earth/nav_state.hpp"
+#include "ldvrig/nav/inertial/imu_spec.hpp"
 
 namespace ldvrig::nav {
 
@@ -26,7 +28,8 @@ using Mat12 = Eigen::Matrix<double, 12, 12>;
 // F of the 12 INS error states at a state and specific force in n.
 Mat12 ins_error_dynamics(const NavState& s, const Vec3& specific_force_n);
 
-// Discrete process noise of the 12 INS error states over dt (angle and velocity random walk).
-Mat12 ins_process_noise(double arw_rad_rts, double vrw_mps_rts, double dt);
+// Discrete process noise of the 12 INS error states over dt: angle and velocity random walk, and
+// the bias instability's driving noise.
+Mat12 ins_process_noise(const ImuSpec& spec, double dt);
 
 }  // namespace ldvrig::nav

@@ -10,6 +10,7 @@
 
 #include "ldvrig/nav/inertial/alignment.hpp"
 #include "ldvrig/nav/inertial/error_tracker.hpp"
+#include "ldvrig/nav/inertial/imu_gaps.hpp"
 
 namespace ldvrig::nav {
 
@@ -31,6 +32,11 @@ struct NavRunOptions {
   std::optional<ImuBiases> imu_biases;
   AlignmentOptions alignment;
   double series_interval_s = 1.0;  // spacing of the error time series
+  std::optional<double> imu_rate_hz;  // nominal (rates_hz.imu); without it, the median interval of the static period
+  double max_bridged_gap_s = ImuGapBridge::kDefaultMaxBridgedS;  // longer gaps end a segment (imu_gaps.hpp)
+  // The GNSS antenna from the IMU in b (m): the fixes are of it. The start is the static fixes'
+  // mean less C_b_n l, and a solution is compared with the fixes at its antenna.
+  Vec3 gnss_antenna_b = Vec3::Zero();
 };
 
 struct ErrorSeriesRow {
@@ -52,6 +58,7 @@ struct NavRunResult {
   double distance_m = 0.0;  // path length of the solution after alignment
   std::optional<double> truth_distance_m;  // path length of the truth over the same time
   double duration_s = 0.0;  // navigated time after alignment
+  ImuGapSummary imu_gaps;   // over the whole drive, the static period's included
   std::vector<ErrorSeriesRow> series;
 };
 
@@ -60,6 +67,8 @@ class Navigator {
   virtual ~Navigator() = default;
   virtual void update(const ImuSample& s) = 0;
   virtual const NavState& state() const = 0;
+  // Before the first of a gap's bridging samples (imu_gaps.hpp): what the interpolation may miss.
+  virtual void imu_gap(const ImuGap&) {}
   // After the last sample (a smoother's backward pass).
   virtual void finish() {}
 };

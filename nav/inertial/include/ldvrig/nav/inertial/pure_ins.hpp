@@ -18,8 +18,9 @@ class VerticalReference {
   std::size_t cursor_ = 0, cursor_a_ = 0, cursor_b_ = 0;
 };
 
-// Sets the INS's height and vertical velocity to the reference's at its current time.
-void follow_vertical_reference(Strapdown& ins, VerticalReference& reference);
+// Sets the INS's height and vertical velocity to the reference's at its current time; for a
+// reference of the GNSS antenna's, antenna_b (m, from the IMU in b) is taken off its height.
+void follow_vertical_reference(Strapdown& ins, VerticalReference& reference, const Vec3& antenna_b = Vec3::Zero());
 
 NavigatorFactory pure_ins_navigator();
 

@@ -24,6 +24,9 @@ struct ScenarioConfig {
   GnssSpec gnss;
   RoughnessSpec roughness;
   double load_change_deg = 0.3;   // body pitch step when the load changes at the far end
+  // The route is driven by the no-slip point (the rear axle's middle), here from the IMU in b: an
+  // IMU ahead of it slips sideways in turns by the yaw rate times the distance.
+  Vec3 no_slip_point_b = Vec3::Zero();
 };
 
 // Known scenario names: "paper" (the seed experiment: 13 min static, out and back along a

@@ -3,6 +3,7 @@
 // and dropouts, DGPS noise, outages and outliers. Specs are in the units of data sheets; each
 // model draws from its own random stream so that changing one sensor leaves the others alone.
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -65,6 +66,10 @@ struct GnssSpec {
   std::vector<GnssOutage> outages;
   double outlier_fraction = 0.0;
   double outlier_m = 20.0;
+  double time_offset_s = 0.0;  // the receiver's epochs come this long after the IMU's (below one IMU interval)
+  double latency_s = 0.0;      // a fix tagged t holds the position of t - latency_s
+  Vec3 antenna_b = Vec3::Zero();  // m: the antenna from the IMU in b; the fixes are of it
+  double correlation_s = 0.0;     // > 0: the noise is a first-order Gauss-Markov process of this time constant (same sigma)
 };
 
 class GnssSimulator {
@@ -76,6 +81,8 @@ class GnssSimulator {
  private:
   GnssSpec spec_;
   std::mt19937_64 rng_;
+  std::optional<double> last_t_;
+  Vec3 correlated_ = Vec3::Zero();
   std::normal_distribution<double> unit_{0.0, 1.0};
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
 };

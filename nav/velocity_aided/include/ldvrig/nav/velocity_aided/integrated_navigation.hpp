@@ -16,7 +16,7 @@ namespace ldvrig::nav {
 std::vector<GnssOutage> gaps_in(const std::vector<GnssFix>& fixes, double min_gap_s);
 
 // The filter of ldv_calibration.hpp on the fixes outside the outages, reporting the track.
-NavigatorFactory integrated_navigator(const std::filesystem::path& drive_dir, CalibrationOptions options,
+NavigatorFactory integrated_navigator(const std::filesystem::path& drive_dir, const CalibrationOptions& navigation,
                                       const std::vector<GnssOutage>& outages, std::shared_ptr<CalibrationResult> result);
 
 struct OutageScore {

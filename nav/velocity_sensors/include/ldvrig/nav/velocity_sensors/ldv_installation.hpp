@@ -14,6 +14,9 @@ struct LdvInstallation {
   Vec3 lever_arm_b = Vec3::Zero();  // m, LDV relative to the IMU, in b
   double delay_s = 0.0;             // the LDV reports the velocity of delay_s ago
   double theta_d = kDesignInclinationRad;
+  // The vehicle's no-slip point (the rear axle's middle) relative to the IMU, in b: there the
+  // lateral velocity is zero, so the IMU's is -(w x no_slip_point) across the LDV's beam plane.
+  Vec3 no_slip_point_b = Vec3::Zero();
 };
 
 // Jacobian of (computed - true) IMU velocity in n with respect to the truth minus the assumed
@@ -38,7 +41,8 @@ class InstalledLdv {
  public:
   explicit InstalledLdv(const LdvInstallation& ldv);
 
-  // The IMU's velocity in n from one LDV sample (the IMU moving along Y_m, without side slip);
+  // The IMU's velocity in n from one LDV sample (the beams' Y_m-Z_m part, and across it what the
+  // no-slip point makes of the rotation);
   // rate_b: angular rate of b (gyro), accel_n: acceleration in n (for the delay).
   Vec3 velocity_n(const ProbeSpeeds& speeds, const Mat3& C_b_n, const Vec3& rate_b, const Vec3& accel_n) const;
   // The same in b, with the acceleration in b (specific force plus gravity): dead reckoning's,
@@ -58,6 +62,7 @@ class InstalledLdv {
   LdvModel model_;
   Mat3 C_m_b_;
   Mat3 beam_plane_b_;  // projects b-frame vectors onto the Y_m-Z_m plane that the beams see
+  Mat3 lateral_b_;     // and onto X_m, across it
 };
 
 }  // namespace ldvrig::nav

@@ -21,6 +21,9 @@ struct DriveInfo {
   std::optional<std::string> ldv_serial;  // ldv.serial: the LDV that recorded the drive
   double static_s = 780.0;
   double theta_d = nav::kDesignInclinationRad;
+  std::optional<double> imu_rate_hz;  // rates_hz.imu: an interval beyond 1.5 nominal ones is a gap
+  nav::Vec3 gnss_antenna_b = nav::Vec3::Zero();   // gnss.antenna_m: the antenna from the IMU, in b
+  nav::Vec3 no_slip_point_b = nav::Vec3::Zero();  // vehicle.no_slip_point_m: the rear axle's middle from the IMU, in b
   double ldv_rate_hz = 100.0;  // rates_hz.ldv: the calibration's track integrates the probes' noise at it
   std::optional<nav::LdvErrors> truth_ldv;  // simulated drives only
 };
