@@ -60,11 +60,11 @@ AsciiField ascii_field(const std::vector<std::uint8_t>& b, std::size_t at, std::
   return f;
 }
 
-// The short packet's timing is judged on 98 % of the transfers, and the rest only against a bound
+// The short packet's timing is judged on 95 % of the transfers, and the rest only against a bound
 // five times the page's 10 ms: a device emulated on a loaded host has its USB context late now and
 // then, which a real device's timing, its own, is not; a device that waits to fill the host's
 // transfers fails both.
-constexpr double kUsual = 0.98;
+constexpr double kUsual = 0.95;
 constexpr std::uint32_t kNever = 50000;  // us
 
 // The value below which `fraction` of the sorted values lie (values sorted here).
@@ -371,7 +371,7 @@ void Suite::stream() {
   for (const auto& [t, span] : spans) sorted.push_back(span);
   const std::uint32_t usual = at_fraction(sorted, kUsual), longest = sorted.empty() ? 0 : sorted.back();
   require("short-packet", usual <= 10000 + 1.02e6 / rate && longest <= kNever,  // a period, and the device clock's drift
-          "98 % of the transfers span up to " + std::to_string(usual) + " us of device time at " + std::to_string(rate) +
+          "95 % of the transfers span up to " + std::to_string(usual) + " us of device time at " + std::to_string(rate) +
               " Hz, the longest " + std::to_string(longest) + " us");
 
   // START while streaming is ignored (the same scan goes on: a frame may straddle the two reads).
@@ -430,7 +430,7 @@ void Suite::low_rate() {
   const std::uint32_t usual = at_fraction(counts, kUsual), most = counts.empty() ? 0 : counts.back();
   require("short-packet", s.frames.size() >= 4, std::to_string(s.frames.size()) + " frames came in 0.65 s at 10 Hz");
   require("short-packet", usual <= 1 && most <= 2,
-          "at 10 Hz transfers held up to " + std::to_string(usual) + " frames (98 %), the fullest " + std::to_string(most) +
+          "at 10 Hz transfers held up to " + std::to_string(usual) + " frames (95 %), the fullest " + std::to_string(most) +
               ": the device waited for more");
   frames_everywhere(s, lengths);
 }

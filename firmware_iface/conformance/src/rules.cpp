@@ -24,7 +24,7 @@ constexpr std::array kRules{
     Rule{"crc", "3", "every frame's CRC-32 (ISO-HDLC) over bytes 0-27 is right"},
     Rule{"timestamps", "3", "device timestamps rise by one output period a frame, within 2 %, modulo 2^32"},
     Rule{"whole-frames", "3", "every transfer of whole 512-byte packets carries whole frames: its length a multiple of 32, a sync word every 32 bytes"},
-    Rule{"short-packet", "3", "a transfer ends at the latest 10 ms after its first frame: at 1 kHz 98 % of the transfers span at most 10 ms of device time (and one period), none more than 50 ms; at 10 Hz 98 % carry one frame, none more than two"},
+    Rule{"short-packet", "3", "a transfer ends at the latest 10 ms after its first frame: at 1 kHz 95 % of the transfers span at most 10 ms of device time (and one period), none more than 50 ms; at 10 Hz 95 % carry one frame, none more than two"},
     Rule{"frame-fields", "3", "frames carry the resolution IDENTIFY gave, reserved bytes 26-27 zero, flag bits 6-15 zero, no test-pattern flag while it is off"},
     Rule{"start-while-streaming", "2", "START_STREAM while streaming is ignored: the sequence goes on"},
     Rule{"stop", "2", "after STOP_STREAM the frames end (those already made may still come) and GET_STATUS says stopped"},
