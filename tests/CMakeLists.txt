@@ -11,6 +11,8 @@ add_executable(nav_tests
   nav/alignment_test.cpp
   nav/bench_fit_test.cpp
   nav/calibration_consistency_test.cpp
+  nav/coning_sculling_test.cpp
+  nav/continuous_imu_test.cpp
   nav/correlated_dgps_test.cpp
   nav/csv_reader_test.cpp
   nav/earth_test.cpp

@@ -2,6 +2,7 @@
 add_library(ldvrig_nav_inertial
   src/alignment.cpp
   src/chi_square.cpp
+  src/coning_sculling.cpp
   src/error_tracker.cpp
   src/imu_gaps.cpp
   src/ins_error_model.cpp

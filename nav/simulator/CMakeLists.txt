@@ -1,7 +1,8 @@
 # simulator: a drive simulated from a scenario (route, vehicle, road, IMU, LDV and DGPS with their errors).
 add_library(ldvrig_nav_simulator
+  src/continuous_imu.cpp
   src/drive_simulator.cpp
-  src/imu_synthesis.cpp
+  src/inverse_mechanization.cpp
   src/road_roughness.cpp
   src/route.cpp
   src/scenario.cpp

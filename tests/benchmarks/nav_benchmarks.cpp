@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "ldvrig/nav/simulator/drive_simulator.hpp"
-#include "ldvrig/nav/simulator/imu_synthesis.hpp"
+#include "ldvrig/nav/simulator/inverse_mechanization.hpp"
 #include "ldvrig/nav/velocity_aided/dead_reckoning.hpp"
 #include "ldvrig/nav/velocity_aided/ldv_calibration.hpp"
 
@@ -20,7 +20,7 @@ const std::vector<ImuSample>& drive_minute() {
     std::vector<ImuSample> out;
     NavState s;
     s.pos = {0.49, 1.97, 50.0};
-    ImuSynthesizer synth(s);
+    InverseMechanization synth(s);
     ImuErrorModel errors(ImuSpec{}, 1);
     for (int k = 1; k <= 6000; ++k) {
       NavState n;
@@ -55,7 +55,7 @@ void BM_DeadReckoning(benchmark::State& state) {
   for (auto _ : state) {
     NavState start;
     start.pos = {0.49, 1.97, 50.0};
-    DeadReckoner dr(start, {}, model);
+    DeadReckoner dr(start, ConingSculling(), model);
     LdvSample ldv{0.0, 3.4, 3.3, true};
     for (const ImuSample& s : imu) {
       ldv.t = s.t;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "ldvrig/nav/simulator/imu_synthesis.hpp"
+#include "ldvrig/nav/simulator/inverse_mechanization.hpp"
 #include "ldvrig/nav/simulator/sensor_models.hpp"
 
 using namespace ldvrig::nav;
@@ -24,7 +24,7 @@ StaticRun align_at_rest(const ImuSpec& spec, double yaw, std::uint64_t seed) {
   NavState s;
   s.pos = {28.2 * kDeg, 112.9 * kDeg, 50.0};
   s.q_b_n = Quat(dcm_from_euler({0.01, -0.02, yaw}));
-  ImuSynthesizer synth(s);
+  InverseMechanization synth(s);
   ImuErrorModel errors(spec, seed);
   std::vector<ImuSample> samples;
   for (int k = 1; k <= 78000; ++k) {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ldvrig/nav/simulator/imu_synthesis.hpp"
+#include "ldvrig/nav/simulator/inverse_mechanization.hpp"
 #include "trajectories.hpp"
 
 using namespace ldvrig::nav;
@@ -33,7 +33,7 @@ TEST(InsErrorModel, TransitionMatrixPredictsTheMechanizationsErrors) {
   x0.segment<2>(kAccelBias) = Eigen::Vector2d(2e-3, -1e-3);
 
   NavState truth = ldvrig::test::wild_trajectory(0.0, nullptr);
-  ImuSynthesizer synth(truth);
+  InverseMechanization synth(truth);
   NavState start = truth;
   start.q_b_n = quat_from_rotvec(-x0.segment<3>(kAttitude)) * truth.q_b_n;
   start.v_n.head<2>() += x0.segment<2>(kVelocity);

@@ -62,7 +62,7 @@ TEST(Scenario, VehicleNeverSlidesSidewaysUnderTheLdv) {
   const ScenarioConfig c = scenario_defaults("paper");
   const ScenarioRoute r = build_route(c);
   const RoadRoughness rough(c.roughness, r.loads, r.route.duration(), 7);
-  const VehicleMotion motion(r.route, rough, c.ldv.truth.phi_mz);
+  const VehicleMotion motion(r.route, rough, c.ldv.truth.phi_mz, Vec3::Zero());
   double max_lateral = 0.0, max_vertical = 0.0;
   for (double t = 780.0; t < r.route.duration(); t += 0.37) {
     const VehiclePose p = motion.at(t);
@@ -72,4 +72,28 @@ TEST(Scenario, VehicleNeverSlidesSidewaysUnderTheLdv) {
   }
   EXPECT_LT(max_lateral, 1e-12);
   EXPECT_GT(max_vertical, 0.02);  // roughness moves the beams against the road
+}
+
+// The body rate that the IMU integrates is the attitude's own derivative (central differences
+// over 0.2 ms), and with the IMU ahead of the no-slip point it is the no-slip point, not the IMU,
+// that never slides sideways.
+TEST(Scenario, TheBodyRateIsTheAttitudesDerivative) {
+  const ScenarioConfig c = scenario_defaults("paper");
+  const ScenarioRoute r = build_route(c);
+  const RoadRoughness rough(c.roughness, r.loads, r.route.duration(), 7);
+  const Vec3 no_slip_b(0.2, -1.5, -0.3);
+  const VehicleMotion motion(r.route, rough, c.ldv.truth.phi_mz, no_slip_b);
+  double worst_rate = 0.0, worst_lateral = 0.0, max_imu_lateral = 0.0;
+  for (double t = 780.1; t < r.route.duration(); t += 0.37) {  // from just after the start
+    constexpr double h = 1e-4;
+    const VehiclePose p = motion.at(t);
+    const Mat3 a = motion.at(t - h).C_b_n, b = motion.at(t + h).C_b_n;
+    const Vec3 numeric = rotvec_from_quat(Quat(a.transpose() * b)) / (2.0 * h);
+    worst_rate = std::max(worst_rate, (numeric - p.omega_nb_b).norm());
+    worst_lateral = std::max(worst_lateral, std::abs((p.C_m_n.transpose() * VehicleMotion::velocity_of(p, no_slip_b)).x()));
+    max_imu_lateral = std::max(max_imu_lateral, std::abs((p.C_m_n.transpose() * p.v_n).x()));
+  }
+  EXPECT_LT(worst_rate, 1e-7);
+  EXPECT_LT(worst_lateral, 1e-12);
+  EXPECT_GT(max_imu_lateral, 0.05);  // the IMU 1.5 m ahead slips in the turns
 }

@@ -48,21 +48,32 @@ TEST(TimeTags, ALatencyGivenIsTakenOutAndOneNotGivenShows) {
 TEST(TimeTags, DeadReckoningTakesEveryLdvSampleAtItsAttitude) {
   // The same drive with its LDV at 100 Hz and at the IMU's 10 Hz: the samples between the IMU's
   // epochs carry what the vehicle did between them, and dead reckoning is the better for them.
-  ScenarioConfig slow_ldv = slow_imu_drive();
-  slow_ldv.ldv.rate_hz = 10.0;
   const auto error = [](const SimulatedDrive& d) {
     LdvInstallation truth;
     truth.errors = d.config.ldv.truth;
     const NavRunResult r = run_navigation(d.dir.path(), d.run(), dead_reckoning_navigator(d.dir.path(), truth));
     return std::pair{r.vs_truth->max_horizontal_m, r.vs_truth->max_altitude_m};
   };
-  const auto [fast_h, fast_up] = error(SimulatedDrive(slow_imu_drive()));
-  const auto [slow_h, slow_up] = error(SimulatedDrive(slow_ldv));
-  // A little better (0.96 m against 0.98 m): at a 10 Hz IMU the floor of this drive is the
-  // attitude's between the IMU's epochs, which the simulator does not yet make (issue 32, item 6).
+  const auto with_ldv_at = [](double hz, bool error_free) {
+    ScenarioConfig c = slow_imu_drive();
+    if (error_free) make_error_free(c);
+    c.ldv.rate_hz = hz;
+    return c;
+  };
+  // Error-free, the floor of DR at a 10 Hz IMU (the simulator's IMU integrates the continuous
+  // motion, so the mechanization's errors are in it): 3 mm horizontally over the ten minutes with
+  // either LDV; in height 0.4 mm with the 100 Hz LDV, 11 mm with the 10 Hz one, which misses the
+  // road's bounce between the epochs.
+  const auto [floor_fast_h, floor_fast_up] = error(SimulatedDrive(with_ldv_at(100.0, true)));
+  const auto [floor_slow_h, floor_slow_up] = error(SimulatedDrive(with_ldv_at(10.0, true)));
+  EXPECT_LT(floor_fast_h, 0.01);
+  EXPECT_LT(floor_slow_h, 0.01);
+  EXPECT_LT(floor_fast_up, 0.002);
+  EXPECT_GT(floor_slow_up, 5.0 * floor_fast_up);
+  // With the sensors' errors (the alignment's heading above all) a little better still: 0.96 m
+  // against 0.98 m.
+  const auto [fast_h, fast_up] = error(SimulatedDrive(with_ldv_at(100.0, false)));
+  const auto [slow_h, slow_up] = error(SimulatedDrive(with_ldv_at(10.0, false)));
   EXPECT_LT(fast_h, slow_h) << fast_h << " m against " << slow_h << " m";
-  // Heights are not compared: the simulator's true positions are integrated at the IMU's epochs
-  // (trapezoidal at 10 Hz here), and the road's bounce between them is not in them.
-  EXPECT_LT(fast_up, 0.1);
-  EXPECT_LT(slow_up, 0.1);
+  EXPECT_LT(fast_up, slow_up);
 }

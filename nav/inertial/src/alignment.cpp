@@ -68,10 +68,8 @@ FineAlignment fine_alignment(const std::vector<ImuSample>& samples, std::size_t 
   const Vec3 w_ie = earth_rate_n(start.pos.lat);
   double last_update = start.t;
   int refused_in_a_row = 0;
-  std::size_t last = 0;
   for (std::size_t i = 0; i < end; ++i) {
     const ImuSample& raw = samples[i];
-    last = i;
     const double dt = raw.t - ins.state().t;
     const ImuSample s = without_biases(raw, gyro_bias, accel_bias, dt);
     ins.update(s);
@@ -121,7 +119,7 @@ FineAlignment fine_alignment(const std::vector<ImuSample>& samples, std::size_t 
   AlignmentResult& a = out.result;
   a.state = ins.state();
   a.state.v_n.setZero();
-  a.last_sample = samples[last];
+  a.history = ins.history();
   a.gyro_bias = gyro_bias;
   a.accel_bias = accel_bias;
   a.attitude_sigma = P.diagonal().head<3>().cwiseSqrt();

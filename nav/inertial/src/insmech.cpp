@@ -37,15 +37,6 @@ FrameRates interpolated_mid_rates(const NavState& a, const NavState& b) {
   return interpolated_mid_rates(a, b, latitude_terms(a.pos.lat));
 }
 
-Vec3 coned_rotation(const ImuSample& prev, const ImuSample& cur) {
-  return cur.dtheta + prev.dtheta.cross(cur.dtheta) * (1.0 / 12);
-}
-
-Vec3 sculled_velocity(const ImuSample& prev, const ImuSample& cur) {
-  return cur.dv + 0.5 * cur.dtheta.cross(cur.dv) +
-         (prev.dtheta.cross(cur.dv) + prev.dv.cross(cur.dtheta)) * (1.0 / 12);
-}
-
 Vec3 velocity_update(const NavState& last, const FrameRates& mid, const Vec3& dv_b, double dt) {
   const Vec3 zeta = (mid.omega_ie_n + mid.omega_en_n) * dt;
   const Vec3 dv_sf = (Mat3::Identity() - 0.5 * skew(zeta)) * (last.q_b_n * dv_b);
@@ -87,8 +78,8 @@ ImuSample without_biases(const ImuSample& s, const Vec3& gyro_bias, const Vec3& 
   return {s.t, s.dtheta - gyro_bias * dt, s.dv - accel_bias * dt};
 }
 
-Strapdown::Strapdown(const NavState& initial, const ImuSample& prev_sample)
-    : cur_(initial), prev_(initial), prev_sample_(prev_sample) {}
+Strapdown::Strapdown(const NavState& initial, const ConingSculling& history)
+    : cur_(initial), prev_(initial), history_(history) {}
 
 void Strapdown::update(const ImuSample& sample) {
   const double dt = sample.t - cur_.t;
@@ -96,12 +87,12 @@ void Strapdown::update(const ImuSample& sample) {
   const FrameRates mid_v = extrapolated_mid_rates(cur_, prev_, lat);
   NavState next;
   next.t = sample.t;
-  next.v_n = velocity_update(cur_, mid_v, sculled_velocity(prev_sample_, sample), dt);
+  next.v_n = velocity_update(cur_, mid_v, history_.sculled_velocity(sample), dt);
   next.pos = position_update(cur_.pos, lat, cur_.v_n, next.v_n, dt);
-  next.q_b_n = attitude_update(cur_.q_b_n, coned_rotation(prev_sample_, sample), interpolated_mid_rates(cur_, next, lat), dt);
+  next.q_b_n = attitude_update(cur_.q_b_n, history_.rotation(sample), interpolated_mid_rates(cur_, next, lat), dt);
   prev_ = cur_;
   cur_ = next;
-  prev_sample_ = sample;
+  history_.push(sample);
 }
 
 }  // namespace ldvrig::nav

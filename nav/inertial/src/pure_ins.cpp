@@ -42,7 +42,7 @@ namespace {
 
 class PureIns final : public Navigator {
  public:
-  PureIns(const AlignmentResult& a, const DriveReferences& refs) : ins_(a.state, a.last_sample), vertical_(refs) {}
+  PureIns(const AlignmentResult& a, const DriveReferences& refs) : ins_(a.state, a.history), vertical_(refs) {}
   void update(const ImuSample& s) override {
     ins_.update(s);
     follow_vertical_reference(ins_, vertical_);

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "ldvrig/nav/simulator/imu_synthesis.hpp"
+#include "ldvrig/nav/simulator/continuous_imu.hpp"
 #include "ldvrig/nav/simulator/vehicle_motion.hpp"
 
 namespace ldvrig::nav {
@@ -38,7 +38,7 @@ TruthSample truth_of(const NavState& s) {
 SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const std::function<void(double)>& progress) {
   const ScenarioRoute sr = build_route(c);
   const RoadRoughness roughness(c.roughness, sr.loads, sr.route.duration(), stream_seed(c.seed, 0));
-  const VehicleMotion motion(sr.route, roughness, c.ldv.truth.phi_mz);
+  const VehicleMotion motion(sr.route, roughness, c.ldv.truth.phi_mz, c.no_slip_point_b);
   ImuErrorModel imu_errors(c.imu, stream_seed(c.seed, 1));
   LdvSimulator ldv(c.ldv, stream_seed(c.seed, 2));
   GnssSimulator gnss(c.gnss, stream_seed(c.seed, 3));
@@ -51,37 +51,31 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
   const long epochs = std::lround(sr.route.duration() * c.imu_hz);
   if (c.gnss.time_offset_s < 0.0 || c.gnss.time_offset_s * c.imu_hz >= 1.0)
     throw std::invalid_argument("the DGPS time offset must lie within one IMU interval");
-  const bool has_lever_arm = !c.ldv.lever_arm_b.isZero();
-  // The IMU's velocity: the route's (its no-slip point's) less the rotation's about it.
-  const auto imu_velocity = [&](const VehiclePose& p, double at_t) -> Vec3 {
-    if (c.no_slip_point_b.isZero()) return p.v_n;
-    return p.v_n - p.C_b_n * motion.body_rate(at_t).cross(c.no_slip_point_b);
-  };
+  if (!(c.substep_hz >= c.imu_hz)) throw std::invalid_argument("the IMU's sub-step rate must be at least its rate");
+  const int substeps = static_cast<int>(std::ceil(c.substep_hz / c.imu_hz - 1e-9));
 
   SimulationSummary summary;
   summary.duration_s = sr.route.duration();
   summary.distance_m = sr.route.distance();
   summary.imu_errors = imu_errors.errors();
 
-  NavState state;
-  ImuSynthesizer synth(state);  // replaced at k = 0 below
+  ContinuousImu imu(
+      [&motion](double t) {
+        const VehiclePose p = motion.at(t);
+        return BodyMotion{p.C_b_n, p.omega_nb_b, p.v_n};
+      },
+      c.start, 0.0, substeps, motion.breakpoints());
+  NavState state = imu.state();
   const long progress_every = std::max(1L, epochs / 100);
   for (long k = 0; k <= epochs; ++k) {
     const double t = static_cast<double>(k) / c.imu_hz;
     const VehiclePose pose = motion.at(t);
-    NavState next;
-    next.t = t;
-    next.q_b_n = Quat(pose.C_b_n);
-    next.v_n = imu_velocity(pose, t);
-    if (k == 0) {
-      next.pos = c.start;
-      synth = ImuSynthesizer(next);
-    } else {
-      next.pos = position_update(state.pos, state.v_n, next.v_n, t - state.t);
-      sink.imu(imu_errors.apply(synth.next(next), t - state.t));
+    if (k > 0) {
+      const double dt = t - state.t;
+      sink.imu(imu_errors.apply(imu.next(t), dt));
+      state = imu.state();
       ++summary.imu_samples;
     }
-    state = next;
 
     // The LDV's samples up to this epoch: every every_ldv-th epoch, or ldv_per_epoch of them in
     // the interval that ends here (an LDV faster than the IMU).
@@ -90,16 +84,14 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
       const double t_sample = t - static_cast<double>(j) / c.ldv.rate_hz;
       const double t_seen = t_sample - c.ldv.delay_s;
       const VehiclePose seen = t_seen == t ? pose : motion.at(t_seen);
-      Vec3 v_ldv_n = t_seen == t ? next.v_n : imu_velocity(seen, t_seen);
-      if (has_lever_arm) v_ldv_n += seen.C_b_n * motion.body_rate(t_seen).cross(c.ldv.lever_arm_b);
-      sink.ldv(ldv.sample(t_sample, seen.C_m_n.transpose() * v_ldv_n));
+      sink.ldv(ldv.sample(t_sample, seen.C_m_n.transpose() * VehicleMotion::velocity_of(seen, c.ldv.lever_arm_b)));
       ++summary.ldv_samples;
     }
     if (k % every_gnss == 0 && !gnss.in_outage(t)) {
       // Tagged at its own epoch, of the position a latency before it (trapezoidal from this epoch).
       const double tag = t + c.gnss.time_offset_s, held = tag - c.gnss.latency_s;
       const VehiclePose held_pose = held == t ? pose : motion.at(held);
-      const Geodetic imu_at = held == t ? state.pos : displace(state.pos, 0.5 * (state.v_n + imu_velocity(held_pose, held)) * (held - t));
+      const Geodetic imu_at = held == t ? state.pos : displace(state.pos, 0.5 * (state.v_n + held_pose.v_n) * (held - t));
       sink.gnss(gnss.fix(tag, c.gnss.antenna_b.isZero() ? imu_at : displace(imu_at, held_pose.C_b_n * c.gnss.antenna_b)));
       ++summary.gnss_fixes;
     }

@@ -31,8 +31,11 @@ RoadRoughness::RoadRoughness(const RoughnessSpec& spec, std::vector<LoadChange> 
   }
 }
 
+// x (2 - x) of x = |speed| / full speed, then 1: its rate is continuous, so the body's is (the
+// IMU's increments integrate it on sub-steps that a jump in rate would throw off).
 double RoadRoughness::envelope(double speed) const {
-  return std::min(1.0, std::abs(speed) / spec_.full_roughness_speed_mps);
+  const double x = std::min(1.0, std::abs(speed) / spec_.full_roughness_speed_mps);
+  return x * (2.0 - x);
 }
 
 double RoadRoughness::jolt_velocity(double t, double speed) const {
@@ -49,15 +52,21 @@ double RoadRoughness::jolt_velocity(double t, double speed) const {
   return e * v;
 }
 
-double RoadRoughness::pitch(double t, double speed, double accel) const {
-  double p = 0.0;
+RoadRoughness::Pitch RoadRoughness::pitch(double t, double speed, double accel, double jerk) const {
   const double e = envelope(speed);
-  for (const Mode& m : pitch_modes_) p += m.amplitude * std::sin(m.omega * t + m.phase);
-  p *= e;
-  p += spec_.squat_rad_per_mps2 * accel;
+  const double x = std::abs(speed) / spec_.full_roughness_speed_mps;
+  const double e_rate = x < 1.0 ? 2.0 * (1.0 - x) * (speed < 0.0 ? -accel : accel) / spec_.full_roughness_speed_mps : 0.0;
+  double modes = 0.0, modes_rate = 0.0;
+  for (const Mode& m : pitch_modes_) {
+    const double phase = m.omega * t + m.phase;
+    modes += m.amplitude * std::sin(phase);
+    modes_rate += m.amplitude * m.omega * std::cos(phase);
+  }
+  Pitch p{e * modes + spec_.squat_rad_per_mps2 * accel, e_rate * modes + e * modes_rate + spec_.squat_rad_per_mps2 * jerk};
   for (const LoadChange& l : loads_) {
     const double tau = std::clamp((t - l.t) / l.seconds, 0.0, 1.0);
-    p += l.delta_pitch_rad * 0.5 * (1.0 - std::cos(std::numbers::pi * tau));
+    p.angle += l.delta_pitch_rad * 0.5 * (1.0 - std::cos(std::numbers::pi * tau));
+    if (tau > 0.0 && tau < 1.0) p.rate += l.delta_pitch_rad * 0.5 * std::numbers::pi / l.seconds * std::sin(std::numbers::pi * tau);
   }
   return p;
 }

@@ -25,13 +25,18 @@ RoutePoint Route::at(double t) const {
   const Segment& s = it == segments_.begin() ? segments_.front() : *std::prev(it);
   const double tau = std::clamp((t - s.start_t) / s.duration, 0.0, 1.0);
   const double shape = 0.5 * (1.0 - std::cos(std::numbers::pi * tau));
-  const double shape_rate = (tau <= 0.0 || tau >= 1.0) ? 0.0 : 0.5 * std::numbers::pi / s.duration * std::sin(std::numbers::pi * tau);
+  const bool inside = tau >= 0.0 && tau < 1.0;  // at a segment's start: its own rates (the limit from after)
+  const double w = std::numbers::pi / s.duration;
+  const double shape_rate = inside ? 0.5 * w * std::sin(std::numbers::pi * tau) : 0.0;
+  const double shape_accel = inside ? 0.5 * w * w * std::cos(std::numbers::pi * tau) : 0.0;
   RoutePoint p;
   p.speed = s.speed0 + (s.speed1 - s.speed0) * shape;
   p.accel = (s.speed1 - s.speed0) * shape_rate;
+  p.jerk = (s.speed1 - s.speed0) * shape_accel;
   p.yaw = s.yaw0 + (s.yaw1 - s.yaw0) * shape;
   p.yaw_rate = (s.yaw1 - s.yaw0) * shape_rate;
   p.grade = s.grade0 + (s.grade1 - s.grade0) * shape;
+  p.grade_rate = (s.grade1 - s.grade0) * shape_rate;
   return p;
 }
 

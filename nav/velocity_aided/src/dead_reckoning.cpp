@@ -7,8 +7,8 @@
 
 namespace ldvrig::nav {
 
-DeadReckoner::DeadReckoner(const NavState& start, const ImuSample& prev_sample, const LdvInstallation& ldv)
-    : ldv_(ldv), cur_(start), prev_(start), prev_sample_(prev_sample) {}
+DeadReckoner::DeadReckoner(const NavState& start, const ConingSculling& history, const LdvInstallation& ldv)
+    : ldv_(ldv), cur_(start), prev_(start), history_(history) {}
 
 void DeadReckoner::update(const ImuSample& s, std::span<const LdvSample> ldv) {
   const double dt = s.t - cur_.t;
@@ -16,7 +16,7 @@ void DeadReckoner::update(const ImuSample& s, std::span<const LdvSample> ldv) {
   next.t = s.t;
   const LatitudeTerms& lat = lat_track_.at(cur_.pos.lat);
   const FrameRates mid = extrapolated_mid_rates(cur_, prev_, lat);
-  next.q_b_n = attitude_update(cur_.q_b_n, coned_rotation(prev_sample_, s), mid, dt);
+  next.q_b_n = attitude_update(cur_.q_b_n, history_.rotation(s), mid, dt);
   const double inv_dt = 1.0 / dt;
   const Vec3 rate_b = s.dtheta * inv_dt;
   // The displacement over the epoch: trapezoidal through the velocity at its start, at each valid
@@ -41,7 +41,7 @@ void DeadReckoner::update(const ImuSample& s, std::span<const LdvSample> ldv) {
   next.pos = position_update(cur_.pos, lat, mean_v, mean_v, dt);
   prev_ = cur_;
   cur_ = next;
-  prev_sample_ = s;
+  history_.push(s);
 }
 
 namespace {
@@ -49,7 +49,7 @@ namespace {
 class LdvDeadReckoning final : public Navigator {
  public:
   LdvDeadReckoning(const std::filesystem::path& dir, const AlignmentResult& a, const LdvInstallation& ldv, DrCounters* counters)
-      : dr_(a.state, a.last_sample, ldv), reader_(dir), counters_(counters) {
+      : dr_(a.state, a.history, ldv), reader_(dir), counters_(counters) {
     // The samples of the alignment are not dead reckoning's: it starts at rest.
     while ((has_next_ = reader_.next(next_)) && next_.t <= a.state.t + 1e-6) count(next_);
   }

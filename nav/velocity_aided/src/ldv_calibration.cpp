@@ -119,8 +119,8 @@ class LdvCalibrationFilter final : public Navigator {
  public:
   LdvCalibrationFilter(const std::filesystem::path& dir, const AlignmentResult& a, const DriveReferences& refs,
                        const CalibrationOptions& o, std::shared_ptr<CalibrationResult> result)
-      : o_(o), layout_(o), ins_(a.state, a.last_sample), vertical_(DriveReferences{refs.gnss, {}}),
-        fixes_(refs.gnss), ldv_reader_(dir), result_(std::move(result)), prev_sample_(a.last_sample),
+      : o_(o), layout_(o), ins_(a.state, a.history), vertical_(DriveReferences{refs.gnss, {}}),
+        fixes_(refs.gnss), ldv_reader_(dir), result_(std::move(result)),
         gyro_bias_(a.gyro_bias), accel_bias_(a.accel_bias), antenna_b_(o.gnss_antenna_b) {
       // The track starts at the end of the alignment: the samples before it are not its.
     do has_ldv_ = ldv_reader_.next(next_ldv_);
@@ -166,7 +166,6 @@ class LdvCalibrationFilter final : public Navigator {
     // No fix this interval and none due: an outage.
     const bool fix_due = next_fix_ < fixes_.size() && fixes_[next_fix_].t - o_.gnss_latency_s <= st.t + o_.max_interval_s;
     if (o_.bridge_outages && !fix_due && st.t >= last_update_t_ + o_.update_interval_s - 0.5 * dt) bridge_update(st.t);
-    prev_sample_ = s;
     if (o_.report_track) {
       output_ = ins_.state();
       output_.pos = track_.position();
@@ -620,7 +619,6 @@ class LdvCalibrationFilter final : public Navigator {
   LdvSample next_ldv_;
   bool has_ldv_ = false;
   std::shared_ptr<CalibrationResult> result_;
-  ImuSample prev_sample_;
 
   Vec3 gyro_bias_, accel_bias_;
   Vec3 antenna_b_;  // the GNSS antenna from the IMU in b, as assumed

@@ -37,7 +37,7 @@ struct AlignmentOptions {
 
 struct AlignmentResult {
   NavState state;                  // attitude and position at the end of the static period
-  ImuSample last_sample;           // the sample that ended there (for coning and sculling)
+  ConingSculling history;          // the samples that ended there (for coning and sculling)
   Vec3 gyro_bias = Vec3::Zero();   // rad/s, as estimated (east component barely observable)
   Vec3 accel_bias = Vec3::Zero();  // m/s^2
   Vec3 attitude_sigma = Vec3::Zero();  // rad, 1-sigma of (east, north, up) at the end

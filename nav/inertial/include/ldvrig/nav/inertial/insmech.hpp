@@ -1,13 +1,14 @@
 #pragma once
-// Strapdown mechanization in ENU from angle and velocity increments: two-sample coning and
-// sculling corrections, the rotation of the navigation frame over each interval, normal
+// Strapdown mechanization in ENU from angle and velocity increments: multi-sample coning and
+// sculling corrections (coning_sculling.hpp), the rotation of the navigation frame over each interval, normal
 // gravity with height, Coriolis and transport rate. The order within one update is that of
 // KF-GINS: velocity (with mid-interval terms extrapolated from the two previous epochs), then
 // position (trapezoidal), then attitude (with mid-interval terms from the new position).
 //
-// The simulator inverts exactly these steps to synthesise its IMU increments, so the pieces
-// are public: one algorithm, used forwards and backwards.
+// The simulator's inverse mechanization (tests' exact increments) inverts exactly these steps,
+// so the pieces are public: one algorithm, used forwards and backwards.
 #include "ldvrig/nav/earth/nav_state.hpp"
+#include "ldvrig/nav/inertial/coning_sculling.hpp"
 
 namespace ldvrig::nav {
 
@@ -31,11 +32,6 @@ FrameRates extrapolated_mid_rates(const NavState& last, const NavState& before_l
 FrameRates interpolated_mid_rates(const NavState& a, const NavState& b, const LatitudeTerms& a_lat);
 FrameRates interpolated_mid_rates(const NavState& a, const NavState& b);
 
-// Body rotation vector over the interval with the two-sample coning correction.
-Vec3 coned_rotation(const ImuSample& prev, const ImuSample& cur);
-// Specific-force velocity increment in b with rotation and two-sample sculling corrections.
-Vec3 sculled_velocity(const ImuSample& prev, const ImuSample& cur);
-
 // v_k from v_{k-1}: the specific-force increment rotated into n (with the half rotation of n
 // over the interval), plus gravity and Coriolis over dt.
 Vec3 velocity_update(const NavState& last, const FrameRates& mid, const Vec3& dv_b, double dt);
@@ -52,13 +48,14 @@ ImuSample without_biases(const ImuSample& s, const Vec3& gyro_bias, const Vec3& 
 // The mechanization as a running integrator.
 class Strapdown {
  public:
-  // prev_sample: the IMU sample that ended at initial.t, if known (for coning and sculling).
-  explicit Strapdown(const NavState& initial, const ImuSample& prev_sample = {});
+  // history: the IMU samples that ended at initial.t, if known (for coning and sculling).
+  explicit Strapdown(const NavState& initial, const ConingSculling& history = ConingSculling());
 
   // Advances to sample.t; sample must be later than the current state.
   void update(const ImuSample& sample);
 
   const NavState& state() const { return cur_; }
+  const ConingSculling& history() const { return history_; }
   // The terms of the latitude the last update started from: a caller's gravity or radii for that
   // epoch, without a track of its own (the latitude moves 3e-8 rad in an epoch at 20 m/s).
   const LatitudeTerms& latitude_terms() const { return lat_track_.terms(); }
@@ -69,7 +66,7 @@ class Strapdown {
  private:
   NavState cur_;
   NavState prev_;
-  ImuSample prev_sample_;
+  ConingSculling history_;
   LatitudeTrack lat_track_;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
-// Simulates a whole drive of a scenario: the true trajectory, error-free IMU increments from the
-// inverse mechanization, the sensor errors on top, and the records streamed to a sink.
+// Simulates a whole drive of a scenario: the true trajectory, error-free IMU increments
+// integrated from its continuous motion, the sensor errors on top, and the records streamed to a
+// sink.
 #include <functional>
 
 #include "ldvrig/nav/drive_files/drive_io.hpp"

@@ -14,7 +14,7 @@ struct RoughnessSpec {
   double bumps_per_minute = 4.0;           // single bumps while driving
   double bump_peak_velocity_mps = 0.05;    // vertical velocity at a bump's peak
   double squat_rad_per_mps2 = 0.004;       // nose up while accelerating, down while braking
-  double full_roughness_speed_mps = 10.0;  // roughness grows linearly with speed up to here
+  double full_roughness_speed_mps = 10.0;  // roughness grows with speed up to here (x (2 - x) of its share)
 };
 
 // A change of load: body pitch steps by delta over a few seconds at time t.
@@ -30,8 +30,11 @@ class RoadRoughness {
 
   // Vertical velocity of the body relative to the road (ENU up), m/s.
   double jolt_velocity(double t, double speed) const;
-  // Body pitch relative to the road, rad.
-  double pitch(double t, double speed, double accel) const;
+  // Body pitch relative to the road, rad, and its rate, rad/s (jerk: the rate of accel).
+  struct Pitch {
+    double angle, rate;
+  };
+  Pitch pitch(double t, double speed, double accel, double jerk) const;
 
  private:
   struct Mode {

@@ -9,9 +9,11 @@ namespace ldvrig::nav {
 struct RoutePoint {
   double speed = 0.0;     // m/s along the road
   double accel = 0.0;     // m/s^2 along the road
+  double jerk = 0.0;      // m/s^3 along the road
   double yaw = 0.0;       // rad, counter-clockwise from North
   double yaw_rate = 0.0;  // rad/s
   double grade = 0.0;     // rad, road pitch (up positive)
+  double grade_rate = 0.0;  // rad/s
 };
 
 struct Segment {

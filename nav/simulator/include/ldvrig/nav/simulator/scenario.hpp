@@ -18,14 +18,17 @@ struct ScenarioConfig {
   double static_s = 780.0;        // standing still at the start, for alignment
   double speed_scale = 1.0;       // multiplies every driving speed of the route
   double imu_hz = 100.0;
+  // The IMU's increments are integrated from the continuous motion on sub-steps at this rate
+  // or faster (continuous_imu.hpp).
+  double substep_hz = 1000.0;
   double truth_hz = 10.0;
   ImuSpec imu;
   LdvSimSpec ldv;
   GnssSpec gnss;
   RoughnessSpec roughness;
   double load_change_deg = 0.3;   // body pitch step when the load changes at the far end
-  // The route is driven by the no-slip point (the rear axle's middle), here from the IMU in b: an
-  // IMU ahead of it slips sideways in turns by the yaw rate times the distance.
+  // The route is driven by the no-slip point (the rear axle's middle), here from the IMU in b
+  // (vehicle_motion.hpp).
   Vec3 no_slip_point_b = Vec3::Zero();
 };
 

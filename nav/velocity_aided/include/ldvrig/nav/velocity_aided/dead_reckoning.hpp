@@ -10,6 +10,7 @@
 #include <span>
 
 #include "ldvrig/nav/drive_files/drive_io.hpp"
+#include "ldvrig/nav/inertial/coning_sculling.hpp"
 #include "ldvrig/nav/inertial/navigation_run.hpp"
 #include "ldvrig/nav/velocity_sensors/ldv_installation.hpp"
 
@@ -17,7 +18,7 @@ namespace ldvrig::nav {
 
 class DeadReckoner {
  public:
-  DeadReckoner(const NavState& start, const ImuSample& prev_sample, const LdvInstallation& ldv);
+  DeadReckoner(const NavState& start, const ConingSculling& history, const LdvInstallation& ldv);
   // One IMU epoch; ldv: the LDV samples since the last epoch, up to this one (none: hold the last
   // valid velocity).
   void update(const ImuSample& s, std::span<const LdvSample> ldv);
@@ -26,7 +27,7 @@ class DeadReckoner {
  private:
   InstalledLdv ldv_;
   NavState cur_, prev_;
-  ImuSample prev_sample_;
+  ConingSculling history_;
   Vec3 v_b_ = Vec3::Zero();
   LatitudeTrack lat_track_;
 };
