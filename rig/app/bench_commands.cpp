@@ -158,7 +158,7 @@ void add_stage_command(CLI::App& app, const GlobalOptions&) {
                          "or the axis is not homed.\n") + kSettledStage);
   add_controlling_bench_options(jog, *ja);
   jog->add_option("--axis", ja->axis, "tilt or rotation")->required()->check(CLI::IsMember({"tilt", "rotation"}));
-  jog->add_option("--deg", ja->deg, "Relative angle, deg (signed)")->required()->check(CLI::Range(-5.0, 5.0));
+  jog->add_option("--deg", ja->deg, "Relative angle, deg (signed)")->required()->check(finite_in(-5.0, 5.0));
   jog->add_option("--speed-deg-s", ja->speed_deg_s, "Profile speed")->capture_default_str()->check(kFinitePositive);
   jog->add_option("--accel-deg-s2", ja->accel_deg_s2, "Profile acceleration")->capture_default_str()->check(kFinitePositive);
   jog->callback([ja] {

@@ -97,8 +97,6 @@ nlohmann::json observability_warnings(const nav::CalibrationResult& r, const Cal
   return w;
 }
 
-nlohmann::json vec_json(const nav::Vec3& v, double scale) { return {v.x() * scale, v.y() * scale, v.z() * scale}; }
-
 nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   const rig::DriveInfo info = rig::read_drive_info(a.drive);
   if (a.serial && info.ldv_serial && *a.serial != *info.ldv_serial)
@@ -138,20 +136,20 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
     r.sigma_scale = r.smoothed->sigma_scale;
   }
   if (fo.estimate_lever_arm) {
-    j["lever_arm_m"] = vec_json(r.lever_arm_b, 1.0);
-    j["sigma_lever_arm_m"] = vec_json(r.sigma_lever_arm, 1.0);
+    j["lever_arm_m"] = rig::vec3_json(r.lever_arm_b);
+    j["sigma_lever_arm_m"] = rig::vec3_json(r.sigma_lever_arm);
   }
   if (fo.estimate_delay) {
     j["delay_s"] = r.delay_s;
     j["sigma_delay_s"] = r.sigma_delay_s;
   }
   if (fo.estimate_antenna) {
-    j["gnss_antenna_m"] = vec_json(r.gnss_antenna_b, 1.0);
-    j["sigma_gnss_antenna_m"] = vec_json(r.sigma_gnss_antenna, 1.0);
+    j["gnss_antenna_m"] = rig::vec3_json(r.gnss_antenna_b);
+    j["sigma_gnss_antenna_m"] = rig::vec3_json(r.sigma_gnss_antenna);
   }
-  j["gyro_bias_deg_h"] = vec_json(r.gyro_bias, 3600.0 / kDeg);
-  j["sigma_gyro_bias_deg_h"] = vec_json(r.sigma_gyro_bias, 3600.0 / kDeg);
-  j["accel_bias_ug"] = vec_json(r.accel_bias, 1.0 / kUg);
+  j["gyro_bias_deg_h"] = rig::vec3_json(r.gyro_bias, 3600.0 / kDeg);
+  j["sigma_gyro_bias_deg_h"] = rig::vec3_json(r.sigma_gyro_bias, 3600.0 / kDeg);
+  j["accel_bias_ug"] = rig::vec3_json(r.accel_bias, 1.0 / kUg);
   j["sigma_accel_bias_ug"] = {r.sigma_accel_bias.x() / kUg, r.sigma_accel_bias.y() / kUg};
   j["updates"] = r.updates;
   j["rejected_fixes"] = r.rejected_fixes;
@@ -166,8 +164,8 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
                   {"estimate_lever_arm", fo.estimate_lever_arm},
                   {"estimate_delay", fo.estimate_delay},
                   {"estimate_antenna", fo.estimate_antenna},
-                  {"gnss_antenna_m", vec_json(fo.gnss_antenna_b, 1.0)},
-                  {"no_slip_point_m", vec_json(fo.no_slip_point_b, 1.0)},
+                  {"gnss_antenna_m", rig::vec3_json(fo.gnss_antenna_b)},
+                  {"no_slip_point_m", rig::vec3_json(fo.no_slip_point_b)},
                   {"update_interval_s", fo.update_interval_s},
                   {"gnss_latency_s", fo.gnss_latency_s},
                   {"gnss_correlation_s", fo.gnss_correlation_s},
@@ -246,10 +244,10 @@ void add_calibrate_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--antenna,!--no-antenna", a->filter.estimate_antenna,
                 "Estimate the GNSS antenna's lever arm (starting from drive.json's gnss.antenna_m)")->capture_default_str();
   cmd->add_option("--gnss-latency-s", a->filter.gnss_latency_s, "How late the receiver tags its fixes: a fix tagged t holds the position of t minus this")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+      ->capture_default_str()->check(finite_in(0.0, 1.0));
   cmd->add_option("--gnss-correlation-s", a->filter.gnss_correlation_s,
                   "The DGPS noise's time constant, as a Gauss-Markov process of the fixes' sigma (0: white)")
-      ->capture_default_str()->check(CLI::Range(0.0, 3600.0));
+      ->capture_default_str()->check(finite_in(0.0, 3600.0));
   cmd->add_option("--gate-sigma", a->filter.gate_sigma, "Innovation gate, as a normal sigma turned into a chi-square quantile")->capture_default_str()->check(kFinitePositive);
   cmd->add_option("--warn-phi-mz-deg", a->warn_phi_mz_deg, "Warn that phi_mz is not calibrated above this sigma")->capture_default_str()->check(kFinitePositive);
   cmd->add_option("--warn-dtheta-deg", a->warn_dtheta_deg, "Warn that dtheta1 or dtheta2 is not calibrated above this sigma")->capture_default_str()->check(kFinitePositive);

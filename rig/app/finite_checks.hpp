@@ -1,6 +1,7 @@
 #pragma once
 // Number options that must be finite: CLI11's PositiveNumber and NonNegativeNumber let "inf"
-// through (a --time-limit-s of inf is no limit), so every such option uses these instead.
+// through (a --time-limit-s of inf is no limit) and its Range lets "nan" through (no comparison
+// with nan is true), so every such option uses these instead.
 #include <cmath>
 #include <string>
 
@@ -22,5 +23,17 @@ inline CLI::Validator finite_number(bool zero_allowed) {
 
 inline const CLI::Validator kFinitePositive = finite_number(false);
 inline const CLI::Validator kFiniteNonNegative = finite_number(true);
+
+// A finite number from lo to hi.
+inline CLI::Validator finite_in(double lo, double hi) {
+  const std::string what = "a finite number from " + CLI::detail::to_string(lo) + " to " + CLI::detail::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, what](std::string& input) {
+        double v = 0.0;
+        if (CLI::detail::lexical_cast(input, v) && std::isfinite(v) && v >= lo && v <= hi) return std::string();
+        return "Value " + input + " is not " + what;
+      },
+      "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
+}
 
 }  // namespace ldvrig::app

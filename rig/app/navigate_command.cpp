@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "finite_checks.hpp"
 #include "ldvrig/nav/velocity_aided/integrated_navigation.hpp"
 #include "ldvrig/rig/files/json_file.hpp"
 #include "ldvrig/rig/nav_files/nav_outputs.hpp"
@@ -35,12 +36,6 @@ nlohmann::json outage_json(const nav::OutageScore& s) {
           {"epochs_compared", s.epochs}};
 }
 
-// The parameters --calib gives the filter to hold, if it gives them.
-std::optional<nav::LdvInstallation> held_ldv(const NavigateArgs& a, const rig::DriveInfo& info) {
-  if (!a.calib) return std::nullopt;
-  return rig::CalibrationFile(*a.calib).ldv(info.theta_d);
-}
-
 void navigate(const NavigateArgs& a, const GlobalOptions& global) {
   const rig::DriveInfo info = rig::read_drive_info(a.drive);
   const nav::NavRunOptions run = run_options(info, a.static_s);
@@ -51,7 +46,7 @@ void navigate(const NavigateArgs& a, const GlobalOptions& global) {
   fo.gnss_correlation_s = a.gnss_correlation_s;
   fo.gnss_antenna_b = info.gnss_antenna_b;
   fo.no_slip_point_b = info.no_slip_point_b;
-  fo.fixed_ldv = held_ldv(a, info);
+  if (a.calib) fo.fixed_ldv = rig::CalibrationFile(*a.calib).ldv(info.theta_d);  // held, not estimated
 
   std::vector<nav::GnssOutage> outages;
   for (const std::string& s : a.outages) {
@@ -111,10 +106,10 @@ void add_navigate_command(CLI::App& app, const GlobalOptions& global) {
   add_drive_options(cmd, a->drive, a->out, a->static_s, "nav.json to write");
   cmd->add_option("--calib", a->calib, "calib.json whose LDV parameters to hold (from `ldvrig calibrate` or a FAT)")->check(CLI::ExistingFile);
   cmd->add_option("--gnss-latency-s", a->gnss_latency_s, "How late the receiver tags its fixes: a fix tagged t holds the position of t minus this")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+      ->capture_default_str()->check(finite_in(0.0, 1.0));
   cmd->add_option("--gnss-correlation-s", a->gnss_correlation_s,
                   "The DGPS noise's time constant, as a Gauss-Markov process of the fixes' sigma (0: white)")
-      ->capture_default_str()->check(CLI::Range(0.0, 3600.0));
+      ->capture_default_str()->check(finite_in(0.0, 3600.0));
   cmd->add_option("--outage", a->outages, "A DGPS outage START_S:DURATION_S to simulate (the filter does not see its fixes); repeatable");
   cmd->callback([a, &global] { navigate(*a, global); });
 }

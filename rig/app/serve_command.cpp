@@ -261,7 +261,7 @@ void add_serve_command(CLI::App& app, const GlobalOptions& global) {
                   "The page asks for the operator again after the station has been idle this long (no touch, no key,\n"
                   "no run): a shift change does not sign the next shift's runs with the last name")
       ->check(kFinitePositive)
-      ->check(CLI::Range(0.0, 24 * 60.0))
+      ->check(finite_in(0.0, 24 * 60.0))
       ->capture_default_str();
   cmd->add_flag("--allow-expired-station", a->allow_expired_station,
                 "Run although a certificate of the station's instruments has expired (the record and the report say so)");

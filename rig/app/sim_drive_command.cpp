@@ -15,6 +15,8 @@ namespace ldvrig::app {
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
+// A lever arm's component, m: ten metres is beyond any vehicle's.
+const CLI::Validator kLeverArmComponent = finite_in(-10.0, 10.0);
 
 // Every value of a scenario that the command line may override; unset ones keep the scenario's.
 struct Overrides {
@@ -22,7 +24,7 @@ struct Overrides {
   std::uint64_t seed = 1;
   std::filesystem::path out;
   bool error_free = false;
-  std::optional<double> lat_deg, lon_deg, height_m, yaw_deg, static_s, speed_scale, imu_hz, truth_hz;
+  std::optional<double> lat_deg, lon_deg, height_m, yaw_deg, static_s, speed_scale, imu_hz, imu_substep_hz, truth_hz;
   std::optional<double> phi_mz_deg, dtheta1_deg, dtheta2_deg, ldv_scale, ldv_noise, ldv_dropout, ldv_rate;
   std::optional<std::vector<double>> lever_arm, gnss_antenna, no_slip_point;
   std::optional<double> ldv_delay;
@@ -49,6 +51,7 @@ nav::ScenarioConfig config_from(const Overrides& o) {
   set_if(o.static_s, c.static_s);
   set_if(o.speed_scale, c.speed_scale);
   set_if(o.imu_hz, c.imu_hz);
+  set_if(o.imu_substep_hz, c.substep_hz);
   set_if(o.truth_hz, c.truth_hz);
   if (o.phi_mz_deg) c.ldv.truth.phi_mz = *o.phi_mz_deg * kDeg;
   if (o.dtheta1_deg) c.ldv.truth.dtheta1 = *o.dtheta1_deg * kDeg;
@@ -78,6 +81,12 @@ nav::ScenarioConfig config_from(const Overrides& o) {
   set_if(o.bounce_m, c.roughness.bounce_amplitude_m);
   if (o.pitch_osc_deg) c.roughness.pitch_amplitude_rad = *o.pitch_osc_deg * kDeg;
   set_if(o.load_change_deg, c.load_change_deg);
+  // Checks of one option against another, named as the user wrote them.
+  if (!(c.substep_hz >= c.imu_hz))
+    throw std::invalid_argument(fmt::format("--imu-substep-hz {} is below the IMU's rate of {} Hz", c.substep_hz, c.imu_hz));
+  if (c.gnss.time_offset_s * c.imu_hz >= 1.0)
+    throw std::invalid_argument(fmt::format("--gnss-time-offset-s {} is not within one IMU interval ({} s at {} Hz)", c.gnss.time_offset_s,
+                                            1.0 / c.imu_hz, c.imu_hz));
   return c;
 }
 
@@ -113,36 +122,38 @@ void add_sim_drive_command(CLI::App& app, const GlobalOptions& global) {
   auto o = std::make_shared<Overrides>();
   CLI::App* cmd = app.add_subcommand(
       "sim-drive",
-      "Simulate a drive: true trajectory, IMU (inverse mechanization plus sensor errors), 2D LDV, DGPS.\n"
+      "Simulate a drive: true trajectory, IMU (integrated from the continuous motion, plus sensor errors), 2D LDV, DGPS.\n"
       "Writes DIR/imu.csv, ldv.csv, gnss.csv, truth.csv and drive.json (docs/drive-format.md).");
   cmd->add_option("--scenario", o->scenario, "Scenario")->check(CLI::IsMember(nav::scenario_names()))->capture_default_str();
   cmd->add_option("--seed", o->seed, "Random seed: the same seed gives the same drive")->capture_default_str();
   cmd->add_option("--out", o->out, "Drive folder to write")->required();
   cmd->add_flag("--error-free", o->error_free, "Zero every sensor error (the simulator's floor), before the overrides below");
   auto* g = "Route";
-  cmd->add_option("--lat-deg", o->lat_deg, "Start latitude")->group(g);
-  cmd->add_option("--lon-deg", o->lon_deg, "Start longitude")->group(g);
-  cmd->add_option("--height-m", o->height_m, "Start height above the ellipsoid")->group(g);
-  cmd->add_option("--yaw-deg", o->yaw_deg, "Initial heading, counter-clockwise from North")->group(g);
+  cmd->add_option("--lat-deg", o->lat_deg, "Start latitude")->group(g)->check(finite_in(-89.0, 89.0));
+  cmd->add_option("--lon-deg", o->lon_deg, "Start longitude")->group(g)->check(finite_in(-180.0, 180.0));
+  cmd->add_option("--height-m", o->height_m, "Start height above the ellipsoid")->group(g)->check(finite_in(-500.0, 9000.0));
+  cmd->add_option("--yaw-deg", o->yaw_deg, "Initial heading, counter-clockwise from North")->group(g)->check(finite_in(-360.0, 360.0));
   cmd->add_option("--static-s", o->static_s, "Standing time at the start (alignment)")->group(g)->check(kFinitePositive);
   cmd->add_option("--speed-scale", o->speed_scale, "Multiplies every driving speed")->group(g)->check(kFinitePositive);
-  cmd->add_option("--bounce-m", o->bounce_m, "Body bounce amplitude (road roughness)")->group(g);
-  cmd->add_option("--pitch-osc-deg", o->pitch_osc_deg, "Body pitch oscillation amplitude")->group(g);
-  cmd->add_option("--load-change-deg", o->load_change_deg, "Body pitch step when the load changes at the far end")->group(g);
+  cmd->add_option("--bounce-m", o->bounce_m, "Body bounce amplitude (road roughness)")->group(g)->check(finite_in(0.0, 0.2));
+  cmd->add_option("--pitch-osc-deg", o->pitch_osc_deg, "Body pitch oscillation amplitude")->group(g)->check(finite_in(0.0, 5.0));
+  cmd->add_option("--load-change-deg", o->load_change_deg, "Body pitch step when the load changes at the far end")->group(g)->check(finite_in(-5.0, 5.0));
   cmd->add_option("--no-slip-point-m", o->no_slip_point, "The rear axle's middle from the IMU in b: X,Y,Z (an IMU ahead of it slips in turns)")
-      ->group(g)->expected(3)->delimiter(',');
+      ->group(g)->expected(3)->delimiter(',')->check(kLeverArmComponent);
   g = "2D LDV truth (dtheta_i = theta_i - theta_d)";
-  cmd->add_option("--ldv-phi-mz-deg", o->phi_mz_deg, "Heading misalignment (default -0.28691)")->group(g);
-  cmd->add_option("--ldv-dtheta1-deg", o->dtheta1_deg, "Probe 1 inclination error (default -1.21587)")->group(g);
-  cmd->add_option("--ldv-dtheta2-deg", o->dtheta2_deg, "Probe 2 inclination error (default 0.01007)")->group(g);
-  cmd->add_option("--ldv-scale", o->ldv_scale, "Common scale error (0.001 = +0.1 %)")->group(g);
+  cmd->add_option("--ldv-phi-mz-deg", o->phi_mz_deg, "Heading misalignment (default -0.28691)")->group(g)->check(finite_in(-10.0, 10.0));
+  cmd->add_option("--ldv-dtheta1-deg", o->dtheta1_deg, "Probe 1 inclination error (default -1.21587)")->group(g)->check(finite_in(-10.0, 10.0));
+  cmd->add_option("--ldv-dtheta2-deg", o->dtheta2_deg, "Probe 2 inclination error (default 0.01007)")->group(g)->check(finite_in(-10.0, 10.0));
+  cmd->add_option("--ldv-scale", o->ldv_scale, "Common scale error (0.001 = +0.1 %)")->group(g)->check(finite_in(-0.5, 0.5));
   cmd->add_option("--ldv-noise-mps", o->ldv_noise, "White noise per probe and sample (default 0.003)")->group(g)->check(kFiniteNonNegative);
-  cmd->add_option("--ldv-dropout-fraction", o->ldv_dropout, "Share of invalid samples, in bursts")->group(g)->check(CLI::Range(0.0, 0.99));
-  cmd->add_option("--ldv-lever-arm-m", o->lever_arm, "LDV position relative to the IMU in b: X,Y,Z")->group(g)->expected(3)->delimiter(',');
+  cmd->add_option("--ldv-dropout-fraction", o->ldv_dropout, "Share of invalid samples, in bursts")->group(g)->check(finite_in(0.0, 0.99));
+  cmd->add_option("--ldv-lever-arm-m", o->lever_arm, "LDV position relative to the IMU in b: X,Y,Z")->group(g)->expected(3)->delimiter(',')->check(kLeverArmComponent);
   cmd->add_option("--ldv-delay-s", o->ldv_delay, "Output delay: each sample reports the velocity of this long ago")->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--ldv-rate-hz", o->ldv_rate, "LDV output rate (divides the IMU rate, or is a multiple of it)")->group(g)->check(kFinitePositive);
   g = "IMU";
   cmd->add_option("--imu-hz", o->imu_hz, "IMU rate (default 100)")->group(g)->check(kFinitePositive);
+  cmd->add_option("--imu-substep-hz", o->imu_substep_hz, "The rate of the sub-steps that integrate the IMU's increments from the continuous motion (default 1000)")
+      ->group(g)->check(kFinitePositive);
   cmd->add_option("--gyro-bias-deg-h", o->gyro_bias, "Gyro bias per axis, sign drawn per axis (default 0.003)")->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--accel-bias-ug", o->accel_bias, "Accelerometer bias per axis (default 50)")->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--arw-deg-rth", o->arw, "Angle random walk (default 0.0005)")->group(g)->check(kFiniteNonNegative);
@@ -152,12 +163,12 @@ void add_sim_drive_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--gnss-sigma-h-m", o->gnss_sigma_h, "Horizontal noise per axis (default 0.1)")->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--gnss-sigma-u-m", o->gnss_sigma_u, "Height noise (default 0.02)")->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--gnss-antenna-m", o->gnss_antenna, "The antenna from the IMU in b: X,Y,Z (the fixes are of it)")
-      ->group(g)->expected(3)->delimiter(',');
+      ->group(g)->expected(3)->delimiter(',')->check(kLeverArmComponent);
   cmd->add_option("--gnss-correlation-s", o->gnss_correlation, "Time constant of Gauss-Markov DGPS noise, same sigma (default 0: white)")
       ->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--gnss-outage", o->outages, "An outage START_S:DURATION_S; repeatable")->group(g);
-  cmd->add_option("--gnss-outlier-fraction", o->outlier_fraction, "Share of fixes thrown off")->group(g)->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--gnss-outlier-m", o->outlier_m, "How far an outlier is thrown (default 20)")->group(g);
+  cmd->add_option("--gnss-outlier-fraction", o->outlier_fraction, "Share of fixes thrown off")->group(g)->check(finite_in(0.0, 1.0));
+  cmd->add_option("--gnss-outlier-m", o->outlier_m, "How far an outlier is thrown (default 20)")->group(g)->check(finite_in(0.0, 10000.0));
   cmd->add_option("--gnss-time-offset-s", o->gnss_time_offset, "The fixes' epochs after the IMU's, within one IMU interval (default 0)")
       ->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--gnss-latency-s", o->gnss_latency, "Each fix is tagged this late: it holds the position of its tag minus this (default 0)")

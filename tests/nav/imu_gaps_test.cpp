@@ -11,12 +11,12 @@
 #include "ldvrig/nav/simulator/drive_simulator.hpp"
 #include "ldvrig/nav/velocity_aided/dead_reckoning.hpp"
 #include "ldvrig/nav/velocity_aided/ldv_calibration.hpp"
+#include "simulated_drive.hpp"
 #include "test_util.hpp"
 
 using namespace ldvrig::nav;
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kDt = 0.01;
 
 // A stream whose rates change linearly with time: what the bridge's interpolation restores exactly.
@@ -123,15 +123,7 @@ namespace {
 // The short scenario of seed 4 once, and the same drive with IMU rows taken out.
 class ImuGapsOnADrive : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    whole_ = new ldvrig::test::TempDir;
-    config_ = scenario_defaults("short");
-    config_.seed = 4;
-    config_.ldv.truth = {0.8 * kDeg, 0.5 * kDeg, -0.9 * kDeg, 0.0};
-    DriveWriter w(whole_->path());
-    simulate_drive(config_, w);
-    w.close();
-  }
+  static void SetUpTestSuite() { whole_ = new ldvrig::test::SimulatedDrive; }
   static void TearDownTestSuite() {
     delete whole_;
     whole_ = nullptr;
@@ -139,9 +131,10 @@ class ImuGapsOnADrive : public ::testing::Test {
 
   // A copy of the drive without the IMU rows in [from_t, to_t).
   static void copy_without_imu_rows(const std::filesystem::path& to, double from_t, double to_t) {
-    for (const auto& e : std::filesystem::directory_iterator(whole_->path()))
+    const std::filesystem::path& from = whole_->dir.path();
+    for (const auto& e : std::filesystem::directory_iterator(from))
       if (e.path().filename() != "imu.csv") std::filesystem::copy_file(e.path(), to / e.path().filename());
-    std::ifstream in(whole_->path() / "imu.csv");
+    std::ifstream in(from / "imu.csv");
     std::ofstream out(to / "imu.csv");
     std::string line;
     std::getline(in, line);
@@ -152,31 +145,22 @@ class ImuGapsOnADrive : public ::testing::Test {
     }
   }
 
-  static NavRunOptions run_options() {
-    NavRunOptions run;
-    run.static_s = config_.static_s;
-    run.imu_rate_hz = config_.imu_hz;
-    return run;
-  }
-
   static CalibrationResult calibrate(const std::filesystem::path& dir, NavRunResult* nav = nullptr) {
     auto result = std::make_shared<CalibrationResult>();
-    const NavRunResult r = run_navigation(dir, run_options(), ldv_calibration_navigator(dir, {}, result));
+    const NavRunResult r = run_navigation(dir, whole_->run(), ldv_calibration_navigator(dir, {}, result));
     if (nav) *nav = r;
     return *result;
   }
 
   static NavRunResult dead_reckon(const std::filesystem::path& dir) {
     LdvInstallation ldv;
-    ldv.errors = config_.ldv.truth;
-    return run_navigation(dir, run_options(), dead_reckoning_navigator(dir, ldv));
+    ldv.errors = whole_->config.ldv.truth;
+    return run_navigation(dir, whole_->run(), dead_reckoning_navigator(dir, ldv));
   }
 
-  static ldvrig::test::TempDir* whole_;
-  static ScenarioConfig config_;
+  static ldvrig::test::SimulatedDrive* whole_;
 };
-ldvrig::test::TempDir* ImuGapsOnADrive::whole_ = nullptr;
-ScenarioConfig ImuGapsOnADrive::config_;
+ldvrig::test::SimulatedDrive* ImuGapsOnADrive::whole_ = nullptr;
 
 constexpr double kInTheFirstTurn = 200.0;  // short scenario: the first turn runs from 195 s to 207 s
 
@@ -184,19 +168,19 @@ constexpr double kInTheFirstTurn = 200.0;  // short scenario: the first turn run
 
 TEST_F(ImuGapsOnADrive, OneLostRowInATurnChangesNeitherTheCalibrationNorTheDeadReckoning) {
   ldvrig::test::TempDir lost;
-  copy_without_imu_rows(lost.path(), kInTheFirstTurn, kInTheFirstTurn + (1.0 / config_.imu_hz));
-  const CalibrationResult a = calibrate(whole_->path());
+  copy_without_imu_rows(lost.path(), kInTheFirstTurn, kInTheFirstTurn + (1.0 / whole_->config.imu_hz));
+  const CalibrationResult a = calibrate(whole_->dir.path());
   NavRunResult nav;
   const CalibrationResult b = calibrate(lost.path(), &nav);
   EXPECT_EQ(nav.imu_gaps.gaps, 1u);
-  EXPECT_NEAR(nav.imu_gaps.longest_s, (1.0 / config_.imu_hz), 1e-6);
+  EXPECT_NEAR(nav.imu_gaps.longest_s, (1.0 / whole_->config.imu_hz), 1e-6);
   EXPECT_EQ(b.restarts, 0u);
   EXPECT_LE(b.rejected_fixes, a.rejected_fixes + 1);
   EXPECT_LT(std::abs(b.ldv.phi_mz - a.ldv.phi_mz), a.sigma_ldv.x());
   EXPECT_LT(std::abs(b.ldv.dtheta1 - a.ldv.dtheta1), a.sigma_ldv.y());
   EXPECT_LT(std::abs(b.ldv.dtheta2 - a.ldv.dtheta2), a.sigma_ldv.z());
 
-  const NavRunResult dr_whole = dead_reckon(whole_->path()), dr_lost = dead_reckon(lost.path());
+  const NavRunResult dr_whole = dead_reckon(whole_->dir.path()), dr_lost = dead_reckon(lost.path());
   ASSERT_TRUE(dr_whole.vs_truth && dr_lost.vs_truth);
   EXPECT_LT(std::abs(dr_lost.vs_truth->max_horizontal_m - dr_whole.vs_truth->max_horizontal_m), 0.1);
   EXPECT_LT(std::abs(dr_lost.vs_truth->max_altitude_m - dr_whole.vs_truth->max_altitude_m), 0.1);
@@ -210,7 +194,7 @@ TEST_F(ImuGapsOnADrive, ASecondLostInATurnEndsASegmentAndTheCalibrationHolds) {
   EXPECT_EQ(nav.imu_gaps.long_gaps, 1u);
   EXPECT_EQ(r.restarts, 0u);
   EXPECT_LT(r.rejected_fixes, 10u);
-  const LdvErrors& t = config_.ldv.truth;
+  const LdvErrors& t = whole_->config.ldv.truth;
   EXPECT_LT(std::abs(r.ldv.phi_mz - t.phi_mz), 3.0 * r.sigma_ldv.x());
   EXPECT_LT(std::abs(r.ldv.dtheta1 - t.dtheta1), 3.0 * r.sigma_ldv.y());
   EXPECT_LT(std::abs(r.ldv.dtheta2 - t.dtheta2), 3.0 * r.sigma_ldv.z());

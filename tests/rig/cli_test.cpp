@@ -162,6 +162,30 @@ TEST_F(Cli, BadInputEndsWithExitCode2AndSaysWhatToFix) {
   r = run_ldvrig("ins /no/such/drive", scratch_.path());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("/no/such/drive"));
+
+  // A number that is no number, or out of its range, is refused by its option's name before any
+  // work: nan passes CLI11's own range checks (no comparison with nan is true).
+  const std::string out = " --out " + (scratch_.path() / "z").string();
+  for (const std::string option : {"--gnss-antenna-m nan,0,0", "--no-slip-point-m 0,inf,0", "--ldv-lever-arm-m 0,0,11", "--lat-deg nan",
+                                   "--ldv-dtheta1-deg nan", "--gnss-outlier-fraction nan", "--imu-substep-hz inf"}) {
+    r = run_ldvrig("-q sim-drive --scenario short " + option + out, scratch_.path());
+    EXPECT_EQ(r.exit_code, 2) << option;
+    EXPECT_THAT(r.err, HasSubstr(option.substr(0, option.find(' ')) + ": Value ")) << option;
+    EXPECT_THAT(r.err, HasSubstr("is not a finite number")) << option;
+  }
+  r = run_ldvrig("-q sim-drive --scenario short --gnss-time-offset-s 0.02" + out, scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--gnss-time-offset-s 0.02 is not within one IMU interval (0.01 s at 100 Hz)"));
+  r = run_ldvrig("-q sim-drive --scenario short --imu-substep-hz 50" + out, scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--imu-substep-hz 50 is below the IMU's rate of 100 Hz"));
+  EXPECT_FALSE(std::filesystem::exists(scratch_.path() / "z"));
+  r = run_ldvrig("-q calibrate " + drive().string() + " --gnss-latency-s nan --out " + (scratch_.path() / "c.json").string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--gnss-latency-s: Value nan is not a finite number from 0 to 1"));
+  r = run_ldvrig("stage jog --sim --axis tilt --deg nan", scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--deg: Value nan is not a finite number from -5 to 5"));
 }
 
 TEST_F(Cli, CalibrateWritesTheKeysAndTheConvergenceSeries) {

@@ -50,7 +50,6 @@ std::string nonempty_text(const nlohmann::json& j, const char* key, const std::f
   return text;
 }
 
-nlohmann::json vec_json(const nav::Vec3& v, double scale) { return {v.x() * scale, v.y() * scale, v.z() * scale}; }
 
 // The keys of drive.json (docs/drive-format.md): what simulated_drive_json writes; a real drive's
 // logger writes a subset. What only people read is open below its section ("generator.*").
@@ -130,7 +129,7 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
   nlohmann::json outages = nlohmann::json::array();
   for (const nav::GnssOutage& o : c.gnss.outages) outages.push_back({{"start_s", o.start_s}, {"duration_s", o.duration_s}});
   nlohmann::json truth_ldv = calibration_json(c.ldv.truth);
-  truth_ldv["lever_arm_m"] = vec_json(c.ldv.lever_arm_b, 1.0);
+  truth_ldv["lever_arm_m"] = vec3_json(c.ldv.lever_arm_b);
   truth_ldv["delay_s"] = c.ldv.delay_s;
   truth_ldv["noise_mps"] = c.ldv.noise_mps;
   truth_ldv["dropout_fraction"] = c.ldv.dropout_fraction;
@@ -139,15 +138,15 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
       {"format_version", kDriveFormatVersion},
       {"generator", {{"software", software_json()}, {"command_line", command_line}, {"scenario", c.name}, {"seed", c.seed}}},
       {"static_s", c.static_s},
-      {"gnss", {{"antenna_m", vec_json(c.gnss.antenna_b, 1.0)}}},
-      {"vehicle", {{"no_slip_point_m", vec_json(c.no_slip_point_b, 1.0)}}},
+      {"gnss", {{"antenna_m", vec3_json(c.gnss.antenna_b)}}},
+      {"vehicle", {{"no_slip_point_m", vec3_json(c.no_slip_point_b)}}},
       {"rates_hz", {{"imu", c.imu_hz}, {"ldv", c.ldv.rate_hz}, {"gnss", c.gnss.rate_hz}, {"truth", c.truth_hz}}},
       {"ldv", {{"theta_d_deg", c.ldv.theta_d / kDeg}, {"wavelength_m", nav::kWavelengthM},
                {"convention", "dtheta_i = theta_i - theta_d; C_m_b = Rz(phi_mz) (see docs/conventions.md)"}}},
       {"truth",
        {{"ldv", truth_ldv},
-        {"imu", {{"gyro_bias_deg_h", vec_json(s.imu_errors.gyro_bias, 3600.0 / kDeg)},
-                 {"accel_bias_ug", vec_json(s.imu_errors.accel_bias, 1.0 / kUg)},
+        {"imu", {{"gyro_bias_deg_h", vec3_json(s.imu_errors.gyro_bias, 3600.0 / kDeg)},
+                 {"accel_bias_ug", vec3_json(s.imu_errors.accel_bias, 1.0 / kUg)},
                  {"arw_deg_rth", c.imu.arw_deg_rth},
                  {"vrw_ug_rthz", c.imu.vrw_ug_rthz}}},
         {"gnss", {{"sigma_horizontal_m", c.gnss.sigma_horizontal_m}, {"sigma_up_m", c.gnss.sigma_up_m},
@@ -223,8 +222,10 @@ nav::LdvInstallation CalibrationFile::ldv(double theta_d) const {
 const std::vector<std::string>& drive_json_keys() { return kDriveJsonKeys; }
 const std::vector<std::string>& calib_json_keys() { return kCalibJsonKeys; }
 
+nlohmann::json vec3_json(const nav::Vec3& v, double scale) { return {v.x() * scale, v.y() * scale, v.z() * scale}; }
+
 nlohmann::json imu_biases_json(const nav::ImuBiases& b) {
-  return {{"gyro_bias_deg_h", vec_json(b.gyro, 3600.0 / kDeg)}, {"accel_bias_ug", vec_json(b.accel, 1.0 / kUg)}};
+  return {{"gyro_bias_deg_h", vec3_json(b.gyro, 3600.0 / kDeg)}, {"accel_bias_ug", vec3_json(b.accel, 1.0 / kUg)}};
 }
 
 nav::ImuBiases CalibrationFile::imu_biases() const {

@@ -58,6 +58,8 @@ nlohmann::json calibration_json(const nav::LdvErrors& e);
 // What a calib.json says of itself at its top: {"format": "ldvrig-calibration", "format_version": 2}.
 nlohmann::json calibration_format_json();
 nlohmann::json imu_biases_json(const nav::ImuBiases& biases);  // the keys of CalibrationFile::imu_biases
+// A vector as a JSON array of three numbers, each times scale.
+nlohmann::json vec3_json(const nav::Vec3& v, double scale = 1.0);
 
 // The keys each file may hold, as paths ("truth.ldv.scale"; "generator.*" is open below it); any
 // other is refused naming it. docs/drive-format.md lists the same, and a test holds the two together.
