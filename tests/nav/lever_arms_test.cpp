@@ -27,6 +27,7 @@ CalibrationResult calibrate(const SimulatedDrive& d, const Vec3& antenna, bool e
 double dead_reckoning_error_m(const SimulatedDrive& d, const Vec3& no_slip) {
   LdvInstallation ldv;
   ldv.errors = d.config.ldv.truth;
+  ldv.lever_arm_b = d.config.ldv.lever_arm_b;
   ldv.no_slip_point_b = no_slip;
   return run_navigation(d.dir.path(), d.run(), dead_reckoning_navigator(d.dir.path(), ldv)).vs_truth->max_horizontal_m;
 }
@@ -72,4 +73,20 @@ TEST(LeverArms, AnImuAheadOfTheRearAxleSlipsInTurnsAndTheNoSlipPointTakesItOut) 
   o.no_slip_point_b = kRearAxle;
   const CalibrationResult r = ahead.calibrate(o);
   EXPECT_LT(worst_error_in_sigmas(r, c.ldv.truth), 3.0);
+}
+
+// Error-free, with the LDV away from the IMU and the IMU ahead of the axle: a point on the vehicle
+// moves over the ground with the body's rate relative to n. Taken from the gyros' own rate, the
+// Earth's (3.4e-5 rad/s about the vertical here) moved the rear axle's lateral speed by 5e-5 m/s
+// and DR by 20 mm in the ten minutes; now 3 mm are left (the epoch's mean rate is 5 ms older than
+// the sample's), against 2e-5 m without lever arms.
+TEST(LeverArms, OnErrorFreeSensorsTheLeverArmsTurnWithTheRateOverTheGround) {
+  ScenarioConfig c = short_drive();
+  make_error_free(c);
+  const double plain = dead_reckoning_error_m(SimulatedDrive(c), Vec3::Zero());
+  c.no_slip_point_b = kRearAxle;
+  c.ldv.lever_arm_b = Vec3(0.3, 1.2, -0.5);
+  const double both = dead_reckoning_error_m(SimulatedDrive(c), kRearAxle);
+  EXPECT_LT(plain, 1e-4);
+  EXPECT_LT(both, 0.008);
 }

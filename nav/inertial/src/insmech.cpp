@@ -74,6 +74,10 @@ Quat attitude_update(const Quat& q_b_n, const Vec3& body_rotation, const FrameRa
   return q;
 }
 
+Vec3 rate_over_ground_b(const ImuSample& s, double dt, const Quat& q_b_n, const FrameRates& f) {
+  return s.dtheta / dt - q_b_n.conjugate() * (f.omega_ie_n + f.omega_en_n);
+}
+
 ImuSample without_biases(const ImuSample& s, const Vec3& gyro_bias, const Vec3& accel_bias, double dt) {
   return {s.t, s.dtheta - gyro_bias * dt, s.dv - accel_bias * dt};
 }

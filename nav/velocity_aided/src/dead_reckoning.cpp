@@ -18,7 +18,7 @@ void DeadReckoner::update(const ImuSample& s, std::span<const LdvSample> ldv) {
   const FrameRates mid = extrapolated_mid_rates(cur_, prev_, lat);
   next.q_b_n = attitude_update(cur_.q_b_n, history_.rotation(s), mid, dt);
   const double inv_dt = 1.0 / dt;
-  const Vec3 rate_b = s.dtheta * inv_dt;
+  const Vec3 rate_b = rate_over_ground_b(s, dt, cur_.q_b_n, mid);
   // The displacement over the epoch: trapezoidal through the velocity at its start, at each valid
   // LDV sample inside it (with the attitude at the sample's time), and at its end.
   Vec3 moved = Vec3::Zero();

@@ -354,6 +354,9 @@ class LdvCalibrationFilter final : public Navigator {
   // The LDV samples up to this epoch into the track, each rotated with the attitude at its own
   // time (interpolated over the epoch from q_before).
   void accumulate_ldv(const ImuSample& s, double dt, const Quat& q_before, const Vec3& accel_n) {
+    const Vec3 rate_b = has_ldv_ && next_ldv_.t <= s.t + 1e-6
+                            ? rate_over_ground_b(s, dt, q_before, frame_rates(ins_.state().pos, ins_.latitude_terms(), ins_.state().v_n))
+                            : Vec3::Zero();
     while (has_ldv_ && next_ldv_.t <= s.t + 1e-6) {
       const LdvSample x = next_ldv_;
       has_ldv_ = ldv_reader_.next(next_ldv_);
@@ -363,7 +366,7 @@ class LdvCalibrationFilter final : public Navigator {
       }
       const double w = std::clamp(1.0 - (s.t - x.t) / dt, 0.0, 1.0);
       const Mat3 C = w == 1.0 ? ins_.state().q_b_n.toRotationMatrix() : q_before.slerp(w, ins_.state().q_b_n).toRotationMatrix();
-      const LdvVelocity lv = installed_.velocity_with_jacobian({x.v1, x.v2}, C, s.dtheta / dt, accel_n);
+      const LdvVelocity lv = installed_.velocity_with_jacobian({x.v1, x.v2}, C, rate_b, accel_n);
       const LdvVelocityJacobian& j = lv.jacobian;
       Rows3 h = Rows3::Zero(3, layout_.n);
       h.block<3, 3>(0, kAttitude) = j.attitude;

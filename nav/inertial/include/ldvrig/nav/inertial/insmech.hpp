@@ -42,6 +42,11 @@ Geodetic position_update(const Geodetic& p, const Vec3& v_prev, const Vec3& v_cu
 // q_k = q(n(k-1) -> n(k)) * q_{k-1} * q(b(k) -> b(k-1)).
 Quat attitude_update(const Quat& q_b_n, const Vec3& body_rotation, const FrameRates& mid, double dt);
 
+// The body's mean rate over a sample relative to n, in b: the gyros' less the Earth's and the
+// transport rate. A point on the vehicle moves over the ground with it (omega_nb x lever arm);
+// with the gyros' own rate the Earth's 5e-5 rad/s would move a point 1.5 m away by 7e-5 m/s.
+Vec3 rate_over_ground_b(const ImuSample& s, double dt, const Quat& q_b_n, const FrameRates& f);
+
 // The sample with the gyro and accelerometer biases (rad/s, m/s^2, in b) taken out.
 ImuSample without_biases(const ImuSample& s, const Vec3& gyro_bias, const Vec3& accel_bias, double dt);
 
