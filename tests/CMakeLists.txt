@@ -15,6 +15,7 @@ add_executable(nav_tests
   nav/continuous_imu_test.cpp
   nav/correlated_dgps_test.cpp
   nav/csv_reader_test.cpp
+  nav/drive_clock_test.cpp
   nav/earth_test.cpp
   nav/ins_error_model_test.cpp
   nav/imu_gaps_test.cpp

@@ -130,7 +130,7 @@ void add_drive_options(CLI::App* cmd, std::filesystem::path& drive, std::filesys
                        std::optional<double>& static_s, const std::string& out_help) {
   cmd->add_option("drive", drive, "Drive folder")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--out", out, out_help)->capture_default_str();
-  cmd->add_option("--static-s", static_s, "Alignment period (default: drive.json's static_s, else 780)")->check(kFinitePositive);
+  cmd->add_option("--static-s", static_s, "Alignment period, from the first IMU sample (default: drive.json's static_s, else 780)")->check(kFinitePositive);
 }
 
 void add_ins_command(CLI::App& app, const GlobalOptions& global) {

@@ -14,19 +14,24 @@ namespace ldvrig::nav {
 
 namespace {
 
-Geodetic mean_position(const std::vector<GnssFix>& fixes, double until_t) {
+Geodetic mean_position(const std::vector<GnssFix>& fixes, double from_t, double until_t) {
   double lat = 0.0, dlon = 0.0, h = 0.0;  // longitude about the first fix's: the mean of +179.9 and -179.9 deg is 180
   std::size_t n = 0;
+  const GnssFix* first = nullptr;
   for (const GnssFix& f : fixes) {
+    if (f.t < from_t - 1e-6) continue;
     if (f.t > until_t) break;
+    if (!first) first = &f;
     lat += f.pos.lat;
-    dlon += longitude_difference(f.pos.lon, fixes.front().pos.lon);
+    dlon += longitude_difference(f.pos.lon, first->pos.lon);
     h += f.pos.h;
     ++n;
   }
-  if (n == 0) throw DriveFormatError("gnss.csv: no DGPS fix during the static period (first " + std::to_string(until_t) + " s): cannot place the start");
+  if (n == 0)
+    throw DriveFormatError("gnss.csv: no DGPS fix during the static period (t = " + std::to_string(from_t) + " to " + std::to_string(until_t) +
+                           " s): cannot place the start");
   const auto dn = static_cast<double>(n);
-  return {lat / dn, wrap_longitude(fixes.front().pos.lon + dlon / dn), h / dn};
+  return {lat / dn, wrap_longitude(first->pos.lon + dlon / dn), h / dn};
 }
 
 double path_length(const std::vector<TruthSample>& truth, double from_t, double to_t) {
@@ -57,12 +62,14 @@ class ImuStream {
     ImuSample s;
     while (reader_.next(s)) {
       raw_.push_back(s);
-      if (s.t > o.static_s) break;
+      if (s.t > raw_.front().t + o.static_s) break;
     }
     if (!o.imu_rate_hz && raw_.size() < 2)
       throw DriveFormatError((dir / "imu.csv").string() + ": fewer than two IMU samples: nothing to align or navigate with");
-    const double nominal = o.imu_rate_hz ? 1.0 / *o.imu_rate_hz : median_interval_s(raw_);
-    bridge_.emplace(nominal, o.max_bridged_gap_s);
+    if (raw_.empty()) throw DriveFormatError((dir / "imu.csv").string() + ": no IMU samples: nothing to align or navigate with");
+    first_t_ = raw_.front().t;
+    nominal_s_ = o.imu_rate_hz ? 1.0 / *o.imu_rate_hz : median_interval_s(raw_);
+    bridge_.emplace(nominal_s_, o.max_bridged_gap_s);
   }
 
   // The next sample; gap: the gap just before it, where the bridge begins.
@@ -86,6 +93,10 @@ class ImuStream {
   }
 
   const ImuGapSummary& gaps() const { return bridge_->summary(); }
+  // Where the data begin: the start of the first sample's interval (the drive's clock may start
+  // anywhere, a GPS week's seconds).
+  double start_t() const { return first_t_ - nominal_s_; }
+  double first_t() const { return first_t_; }
 
  private:
   ReadAhead<ImuSample> reader_;
@@ -96,6 +107,8 @@ class ImuStream {
   std::vector<ImuSample> pending_;
   std::size_t pending_next_ = 0;
   double prev_t_ = std::numeric_limits<double>::quiet_NaN();
+  double first_t_ = 0.0;
+  double nominal_s_ = 0.0;
 };
 
 }  // namespace
@@ -106,22 +119,24 @@ NavRunResult run_navigation(const std::filesystem::path& dir, const NavRunOption
   ImuStream imu(dir, o);
   const DriveReferences refs = load_references(dir);
 
-  // The static period: the start is the mean of its DGPS fixes (better than the first alone).
+  // The static period, static_s from the start of the first IMU sample's interval: the start is the
+  // mean of its DGPS fixes (better than the first alone).
+  const double static_from = imu.start_t(), static_end = static_from + o.static_s;
   std::vector<ImuSample> static_samples;
   ImuSample s;
   std::optional<ImuGap> gap;
   bool more = false;
-  while ((more = imu.next(s, gap)) && s.t <= o.static_s) static_samples.push_back(s);
-  if (static_samples.size() < 2 || static_samples.back().t < 0.9 * o.static_s)
+  while ((more = imu.next(s, gap)) && s.t <= static_end) static_samples.push_back(s);
+  if (static_samples.size() < 2 || static_samples.back().t - static_from < 0.9 * o.static_s)
     throw DriveFormatError((dir / "imu.csv").string() + ": the IMU data end before the static period of " +
-                           std::to_string(o.static_s) + " s does");
+                           std::to_string(o.static_s) + " s from their first sample (t = " + std::to_string(imu.first_t()) + " s) does");
   if (!more)
     throw DriveFormatError((dir / "imu.csv").string() + ": the IMU data end with the static period of " + std::to_string(o.static_s) +
                            " s: nothing to navigate after the alignment (static_s of drive.json, or --static-s)");
 
   NavRunResult result;
   try {
-    result.alignment = align_static(static_samples, mean_position(refs.gnss, o.static_s), o.alignment);
+    result.alignment = align_static(static_samples, mean_position(refs.gnss, static_from, static_end), o.alignment);
   } catch (const AlignmentError& e) {
     throw DriveFormatError((dir / "imu.csv").string() + ": " + e.what());
   }
@@ -129,7 +144,7 @@ NavRunResult run_navigation(const std::filesystem::path& dir, const NavRunOption
   // the fixes' mean up to there; the samples after it are the navigator's.
   std::deque<std::pair<ImuSample, std::optional<ImuGap>>> ahead;
   Geodetic& start = result.alignment.state.pos;
-  if (result.alignment.motion_t) start = mean_position(refs.gnss, result.alignment.state.t);
+  if (result.alignment.motion_t) start = mean_position(refs.gnss, static_from, result.alignment.state.t);
   if (!o.gnss_antenna_b.isZero()) {
     const double h = start.h;  // the vertical channel's own: the navigators take heights from their references
     start = displace(start, -(result.alignment.state.q_b_n * o.gnss_antenna_b));

@@ -1,5 +1,6 @@
 #pragma once
-// One navigation run over a drive folder: static alignment over the first static_s seconds,
+// One navigation run over a drive folder: static alignment over the first static_s seconds from
+// the first IMU sample (the drive's clock may start anywhere, a GPS week's seconds),
 // then a navigator (pure INS, dead reckoning, ...) over the rest of the IMU stream, with its
 // position errors against DGPS and, where the drive has it, against the truth.
 #include <filesystem>
@@ -28,7 +29,7 @@ struct ImuBiases {
 };
 
 struct NavRunOptions {
-  double static_s = 780.0;
+  double static_s = 780.0;  // s from the first IMU sample
   std::optional<ImuBiases> imu_biases;
   AlignmentOptions alignment;
   double series_interval_s = 1.0;  // spacing of the error time series
