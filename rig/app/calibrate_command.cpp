@@ -109,6 +109,7 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   fo.ldv_rate_hz = info.ldv_rate_hz;
   fo.gnss_antenna_b = info.gnss_antenna_b;
   fo.no_slip_point_b = info.no_slip_point_b;
+  fo.imu = run.alignment.imu;
   auto result = std::make_shared<nav::CalibrationResult>();
   rig::ProgressBar bar("calibrate", !global.quiet);
   const nav::NavRunResult nr = nav::run_navigation(a.drive, run, nav::ldv_calibration_navigator(a.drive, fo, result),

@@ -23,6 +23,13 @@ nav::NavRunOptions run_options(const rig::DriveInfo& info, std::optional<double>
   o.static_s = static_s.value_or(info.static_s);
   o.imu_rate_hz = info.imu_rate_hz;
   o.gnss_antenna_b = info.gnss_antenna_b;
+  if (info.imu) {
+    o.alignment.imu = *info.imu;
+  } else {
+    fmt::print(stderr, "NOTE: drive.json gives no imu specification (imu.gyro_bias_deg_h, ...): the paper's navigation-grade IMU "
+                       "({} deg/h, {} ug) is assumed for the alignment's and the filter's priors\n",
+               o.alignment.imu.gyro_bias_deg_h, o.alignment.imu.accel_bias_ug);
+  }
   return o;
 }
 

@@ -46,6 +46,7 @@ void navigate(const NavigateArgs& a, const GlobalOptions& global) {
   fo.gnss_correlation_s = a.gnss_correlation_s;
   fo.gnss_antenna_b = info.gnss_antenna_b;
   fo.no_slip_point_b = info.no_slip_point_b;
+  fo.imu = run.alignment.imu;
   if (a.calib) fo.fixed_ldv = rig::CalibrationFile(*a.calib).ldv(info.theta_d);  // held, not estimated
 
   std::vector<nav::GnssOutage> outages;

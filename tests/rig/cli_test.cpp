@@ -290,6 +290,31 @@ TEST_F(Cli, DrTakesTheCalibratedImuBiasesOutWhenAsked) {
   EXPECT_THAT(e.err, HasSubstr("bare.json: key 'gyro_bias_deg_h' has 1000000000.0: each must be -100 .. 100 deg/h"));
 }
 
+// drive.json's imu is the IMU's data sheet: a tactical-grade unit (1 deg/h, 300 ug, 0.1 deg/sqrt(h))
+// aligns with its own priors, its heading within three of its sigmas; without the sheet the
+// paper's navigation-grade unit is assumed, said, and its bias check refuses the gyros.
+TEST_F(Cli, TheImuOfDriveJsonIsTheOneTheAlignmentAssumes) {
+  const auto drive = scratch_.path() / "tactical";
+  ASSERT_EQ(run_ldvrig("-q sim-drive --scenario short --seed 3 --gyro-bias-deg-h 1 --accel-bias-ug 300 --arw-deg-rth 0.1 "
+                       "--vrw-ug-rthz 50 --out " + drive.string(), scratch_.path()).exit_code, 0);
+  nlohmann::json info = json_at(drive / "drive.json");
+  EXPECT_EQ(info["imu"]["gyro_bias_deg_h"], 1.0);
+  Result r = run_ldvrig("-q ins " + drive.string() + " --out " + (scratch_.path() / "t.json").string(), scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("NOTE: drive.json gives no imu")));
+  const nlohmann::json a = json_at(scratch_.path() / "t.json")["alignment"];
+  const double yaw_error = a["yaw_deg"].get<double>() - info["truth"]["route"]["initial_yaw_deg"].get<double>();
+  EXPECT_LT(std::abs(yaw_error), 3.0 * a["sigma_enu_deg"][2].get<double>());
+  EXPECT_GT(a["sigma_enu_deg"][2].get<double>(), 0.5);  // a tactical gyro's gyrocompassing in 2 minutes
+
+  info.erase("imu");
+  std::ofstream(drive / "drive.json") << info.dump(2);
+  r = run_ldvrig("-q ins " + drive.string() + " --out " + (scratch_.path() / "u.json").string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("NOTE: drive.json gives no imu specification"));
+  EXPECT_THAT(r.err, HasSubstr("(10 times the specification's)"));
+}
+
 TEST_F(Cli, CalibrateWarnsWhenTheDriveHasNoManeuvers) {
   const auto straight = scratch_.path() / "straight";
   ASSERT_EQ(run_ldvrig("-q sim-drive --scenario straight --seed 2 --out " + straight.string(), scratch_.path()).exit_code, 0);

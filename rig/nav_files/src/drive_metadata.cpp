@@ -55,6 +55,8 @@ std::string nonempty_text(const nlohmann::json& j, const char* key, const std::f
 // logger writes a subset. What only people read is open below its section ("generator.*").
 const std::vector<std::string> kDriveJsonKeys{
     "format", "format_version", "generator.*", "static_s",
+    "imu.gyro_bias_deg_h", "imu.accel_bias_ug", "imu.arw_deg_rth", "imu.vrw_ug_rthz", "imu.gyro_bias_instability_deg_h",
+    "imu.accel_bias_instability_ug", "imu.bias_correlation_s",
     "rates_hz.imu", "rates_hz.ldv", "rates_hz.gnss", "rates_hz.truth",
     "ldv.serial", "ldv.theta_d_deg", "ldv.wavelength_m", "ldv.convention",
     "truth.ldv.phi_mz_deg", "truth.ldv.dtheta1_deg", "truth.ldv.dtheta2_deg", "truth.ldv.scale", "truth.ldv.lever_arm_m",
@@ -138,6 +140,9 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
       {"format_version", kDriveFormatVersion},
       {"generator", {{"software", software_json()}, {"command_line", command_line}, {"scenario", c.name}, {"seed", c.seed}}},
       {"static_s", c.static_s},
+      {"imu", {{"gyro_bias_deg_h", c.imu.gyro_bias_deg_h}, {"accel_bias_ug", c.imu.accel_bias_ug}, {"arw_deg_rth", c.imu.arw_deg_rth},
+               {"vrw_ug_rthz", c.imu.vrw_ug_rthz}, {"gyro_bias_instability_deg_h", c.imu.gyro_bias_instability_deg_h},
+               {"accel_bias_instability_ug", c.imu.accel_bias_instability_ug}, {"bias_correlation_s", c.imu.bias_correlation_s}}},
       {"gnss", {{"antenna_m", vec3_json(c.gnss.antenna_b)}}},
       {"vehicle", {{"no_slip_point_m", vec3_json(c.no_slip_point_b)}}},
       {"rates_hz", {{"imu", c.imu_hz}, {"ldv", c.ldv.rate_hz}, {"gnss", c.gnss.rate_hz}, {"truth", c.truth_hz}}},
@@ -159,6 +164,26 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
                    {"start", {{"lat_deg", c.start.lat / kDeg}, {"lon_deg", c.start.lon / kDeg}, {"h_m", c.start.h}}}}}}},
   };
 }
+
+namespace {
+
+// imu: the IMU's data sheet. The four figures every data sheet gives are required; the bias
+// instability, where not given, is a thirtieth of the gyro's bias and a hundredth of the
+// accelerometer's (the default unit's ratios), over an hour.
+nav::ImuSpec imu_spec_in(const nlohmann::json& j, const std::filesystem::path& file) {
+  nav::ImuSpec s;
+  s.gyro_bias_deg_h = number_in(j, "imu.gyro_bias_deg_h", std::nullopt, 0.0, 3600.0, file, " deg/h");
+  s.accel_bias_ug = number_in(j, "imu.accel_bias_ug", std::nullopt, 0.0, 100000.0, file, " ug");
+  s.arw_deg_rth = number_in(j, "imu.arw_deg_rth", std::nullopt, 0.0, 10.0, file, " deg/sqrt(h)");
+  s.vrw_ug_rthz = number_in(j, "imu.vrw_ug_rthz", std::nullopt, 0.0, 10000.0, file, " ug/sqrt(Hz)");
+  s.gyro_bias_instability_deg_h =
+      number_in(j, "imu.gyro_bias_instability_deg_h", s.gyro_bias_deg_h / 30.0, 0.0, 3600.0, file, " deg/h");
+  s.accel_bias_instability_ug = number_in(j, "imu.accel_bias_instability_ug", s.accel_bias_ug / 100.0, 0.0, 100000.0, file, " ug");
+  s.bias_correlation_s = number_in(j, "imu.bias_correlation_s", s.bias_correlation_s, 1.0, 1e6, file, " s");
+  return s;
+}
+
+}  // namespace
 
 DriveInfo read_drive_info(const std::filesystem::path& dir) {
   DriveInfo info;
@@ -185,6 +210,7 @@ DriveInfo read_drive_info(const std::filesystem::path& dir) {
   if (has_key(j, "vehicle.no_slip_point_m", file))
     info.no_slip_point_b = vector3_in(j, "vehicle.no_slip_point_m", kMaxLeverArmM, file, "m", in_b);
   info.ldv_rate_hz = number_in(j, "rates_hz.ldv", info.ldv_rate_hz, 1.0, 100000.0, file, " Hz");
+  if (has_key(j, "imu", file)) info.imu = imu_spec_in(j, file);
   if (has_key(j, "truth.ldv", file)) {
     nav::LdvErrors e;
     e.phi_mz = number_in(j, "truth.ldv.phi_mz_deg", std::nullopt, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, file, " deg") * kDeg;

@@ -26,6 +26,9 @@ struct DriveInfo {
   nav::Vec3 no_slip_point_b = nav::Vec3::Zero();  // vehicle.no_slip_point_m: the rear axle's middle from the IMU, in b
   double ldv_rate_hz = 100.0;  // rates_hz.ldv: the calibration's track integrates the probes' noise at it
   std::optional<nav::LdvErrors> truth_ldv;  // simulated drives only
+  // imu: the IMU's data sheet, for the alignment's and the filters' noise and bias priors; none:
+  // the paper's navigation-grade unit (imu_spec.hpp), which a command says it assumes.
+  std::optional<nav::ImuSpec> imu;
 };
 
 // Reads the folder's drive.json (required); keys it does not give take the defaults above.
