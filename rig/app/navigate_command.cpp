@@ -50,15 +50,17 @@ void navigate(const NavigateArgs& a, const GlobalOptions& global) {
   if (a.calib) fo.fixed_ldv = rig::CalibrationFile(*a.calib).ldv(info.theta_d);  // held, not estimated
 
   std::vector<nav::GnssOutage> outages;
+  const double static_end = nav::static_period(a.drive, run).end_t;  // on the drive's own clock
   for (const std::string& s : a.outages) {
     const nav::GnssOutage o = parse_outage(s, "--outage");
-    if (o.start_s < run.static_s)
-      throw rig::InputError(fmt::format("--outage {}: it starts in the static period (the first {:g} s, the alignment's)", s, run.static_s));
+    if (o.start_s < static_end)
+      throw rig::InputError(fmt::format("--outage {}: it starts in the static period (the first {:g} s, the alignment's, to t = {:g} s)", s,
+                                        run.static_s, static_end));
     outages.push_back(o);
   }
   const nav::DriveReferences refs = nav::load_references(a.drive);
   for (const nav::GnssOutage& g : nav::gaps_in(refs.gnss, kOwnGapS))
-    if (g.start_s >= run.static_s) outages.push_back(g);
+    if (g.start_s >= static_end) outages.push_back(g);
 
   auto result = std::make_shared<nav::CalibrationResult>();
   rig::ProgressBar bar("navigate", !global.quiet);

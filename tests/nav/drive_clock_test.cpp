@@ -3,8 +3,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <fstream>
 
 #include "ldvrig/nav/inertial/pure_ins.hpp"
 #include "simulated_drive.hpp"
@@ -13,33 +11,12 @@ using namespace ldvrig::nav;
 
 namespace {
 constexpr double kWeekSeconds = 345600.0;  // Thursday 00:00 of a GPS week
-
-// The drive at from, every file's time column moved by offset_s, in to.
-void copy_with_clock_moved(const std::filesystem::path& from, const std::filesystem::path& to, double offset_s) {
-  for (const auto& e : std::filesystem::directory_iterator(from)) {
-    if (e.path().extension() != ".csv") {
-      std::filesystem::copy_file(e.path(), to / e.path().filename());
-      continue;
-    }
-    std::ifstream in(e.path());
-    std::ofstream out(to / e.path().filename());
-    std::string line;
-    std::getline(in, line);
-    out << line << '\n';
-    char t[32];
-    while (std::getline(in, line)) {
-      const std::size_t comma = line.find(',');
-      std::snprintf(t, sizeof t, "%.6f", std::stod(line.substr(0, comma)) + offset_s);
-      out << t << line.substr(comma) << '\n';
-    }
-  }
-}
 }  // namespace
 
 TEST(DriveClock, ADriveOnAGpsWeeksClockNavigatesAsTheSameDriveFromZero) {
   const ldvrig::test::SimulatedDrive plain;
   ldvrig::test::TempDir moved;
-  copy_with_clock_moved(plain.dir.path(), moved.path(), kWeekSeconds);
+  ldvrig::test::copy_with_clock_moved(plain.dir.path(), moved.path(), kWeekSeconds);
 
   const NavRunResult a = run_navigation(plain.dir.path(), plain.run(), pure_ins_navigator());
   const NavRunResult b = run_navigation(moved.path(), plain.run(), pure_ins_navigator());
@@ -61,7 +38,7 @@ TEST(DriveClock, ADriveOnAGpsWeeksClockNavigatesAsTheSameDriveFromZero) {
 TEST(DriveClock, AStaticPeriodBeyondTheDataIsRefusedFromTheFirstSample) {
   const ldvrig::test::SimulatedDrive plain;
   ldvrig::test::TempDir moved;
-  copy_with_clock_moved(plain.dir.path(), moved.path(), kWeekSeconds);
+  ldvrig::test::copy_with_clock_moved(plain.dir.path(), moved.path(), kWeekSeconds);
   NavRunOptions o = plain.run();
   o.static_s = 5000.0;
   try {

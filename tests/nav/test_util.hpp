@@ -1,6 +1,8 @@
 #pragma once
 // Helpers shared by the nav tests.
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -27,5 +29,27 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// The drive folder from, every CSV file's time column moved by offset_s, in to (a logger's clock:
+// a GPS week's seconds).
+inline void copy_with_clock_moved(const std::filesystem::path& from, const std::filesystem::path& to, double offset_s) {
+  for (const auto& e : std::filesystem::directory_iterator(from)) {
+    if (e.path().extension() != ".csv") {
+      std::filesystem::copy_file(e.path(), to / e.path().filename());
+      continue;
+    }
+    std::ifstream in(e.path());
+    std::ofstream out(to / e.path().filename());
+    std::string line;
+    std::getline(in, line);
+    out << line << '\n';
+    char t[32];
+    while (std::getline(in, line)) {
+      const std::size_t comma = line.find(',');
+      std::snprintf(t, sizeof t, "%.6f", std::stod(line.substr(0, comma)) + offset_s);
+      out << t << line.substr(comma) << '\n';
+    }
+  }
+}
 
 }  // namespace ldvrig::test

@@ -265,7 +265,14 @@ TEST_F(Cli, NavigateBridgesAnOutageAndScoresIt) {
   EXPECT_THAT(e.err, HasSubstr("--outage '300': expected START_S:DURATION_S"));
   e = run_ldvrig("-q navigate " + drive().string() + " --outage 10:60", scratch_.path());
   EXPECT_EQ(e.exit_code, 2);
-  EXPECT_THAT(e.err, HasSubstr("starts in the static period"));
+  EXPECT_THAT(e.err, HasSubstr("starts in the static period (the first 120 s, the alignment's, to t = 120 s)"));
+  // On a logger's clock (a GPS week's seconds) the static period is the drive's first 120 s there.
+  const auto moved = scratch_.path() / "week-clock";
+  std::filesystem::create_directories(moved);
+  ldvrig::test::copy_with_clock_moved(drive(), moved, 345600.0);
+  e = run_ldvrig("-q navigate " + moved.string() + " --outage 345610:60", scratch_.path());
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_THAT(e.err, HasSubstr("starts in the static period (the first 120 s, the alignment's, to t = 345720 s)"));
 }
 
 TEST_F(Cli, DrTakesTheCalibratedImuBiasesOutWhenAsked) {

@@ -113,6 +113,11 @@ class ImuStream {
 
 }  // namespace
 
+StaticInterval static_period(const std::filesystem::path& dir, const NavRunOptions& o) {
+  const ImuStream imu(dir, o);
+  return {imu.start_t(), imu.start_t() + o.static_s};
+}
+
 NavRunResult run_navigation(const std::filesystem::path& dir, const NavRunOptions& o, const NavigatorFactory& make,
                             const std::function<void(double)>& progress) {
   // The IMU's reading starts first: it goes on while the references are read.
@@ -121,7 +126,8 @@ NavRunResult run_navigation(const std::filesystem::path& dir, const NavRunOption
 
   // The static period, static_s from the start of the first IMU sample's interval: the start is the
   // mean of its DGPS fixes (better than the first alone).
-  const double static_from = imu.start_t(), static_end = static_from + o.static_s;
+  const StaticInterval period{imu.start_t(), imu.start_t() + o.static_s};
+  const double static_from = period.from_t, static_end = period.end_t;
   std::vector<ImuSample> static_samples;
   ImuSample s;
   std::optional<ImuGap> gap;

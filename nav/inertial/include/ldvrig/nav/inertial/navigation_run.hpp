@@ -77,6 +77,13 @@ class Navigator {
 using NavigatorFactory = std::function<std::unique_ptr<Navigator>(const AlignmentResult&, const DriveReferences&)>;
 
 // progress(fraction) is called now and then; the drive's IMU must cover the static period.
+// The drive's static period: static_s from the start of its first IMU sample's interval (s of
+// the drive's own clock), as run_navigation aligns over it.
+struct StaticInterval {
+  double from_t = 0.0, end_t = 0.0;
+};
+StaticInterval static_period(const std::filesystem::path& drive_dir, const NavRunOptions& options);
+
 NavRunResult run_navigation(const std::filesystem::path& drive_dir, const NavRunOptions& options,
                             const NavigatorFactory& make_navigator, const std::function<void(double)>& progress = {});
 
