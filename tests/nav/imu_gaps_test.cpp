@@ -131,18 +131,11 @@ class ImuGapsOnADrive : public ::testing::Test {
 
   // A copy of the drive without the IMU rows in [from_t, to_t).
   static void copy_without_imu_rows(const std::filesystem::path& to, double from_t, double to_t) {
-    const std::filesystem::path& from = whole_->dir.path();
-    for (const auto& e : std::filesystem::directory_iterator(from))
-      if (e.path().filename() != "imu.csv") std::filesystem::copy_file(e.path(), to / e.path().filename());
-    std::ifstream in(from / "imu.csv");
-    std::ofstream out(to / "imu.csv");
-    std::string line;
-    std::getline(in, line);
-    out << line << '\n';
-    while (std::getline(in, line)) {
+    ldvrig::test::copy_drive_rows(whole_->dir.path(), to, [&](const std::string& file, const std::string& line) -> std::optional<std::string> {
       const double t = std::stod(line.substr(0, line.find(',')));
-      if (t < from_t - 1e-6 || t >= to_t - 1e-6) out << line << '\n';
-    }
+      if (file == "imu.csv" && t >= from_t - 1e-6 && t < to_t - 1e-6) return std::nullopt;
+      return line;
+    });
   }
 
   static CalibrationResult calibrate(const std::filesystem::path& dir, NavRunResult* nav = nullptr) {

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -30,9 +32,10 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-// The drive folder from, every CSV file's time column moved by offset_s, in to (a logger's clock:
-// a GPS week's seconds).
-inline void copy_with_clock_moved(const std::filesystem::path& from, const std::filesystem::path& to, double offset_s) {
+// The drive folder from, copied to to with each CSV file's data rows passed through row(file
+// name, line): the line to write, or nullopt to leave it out. Headers and other files are copied.
+inline void copy_drive_rows(const std::filesystem::path& from, const std::filesystem::path& to,
+                            const std::function<std::optional<std::string>(const std::string&, const std::string&)>& row) {
   for (const auto& e : std::filesystem::directory_iterator(from)) {
     if (e.path().extension() != ".csv") {
       std::filesystem::copy_file(e.path(), to / e.path().filename());
@@ -43,13 +46,19 @@ inline void copy_with_clock_moved(const std::filesystem::path& from, const std::
     std::string line;
     std::getline(in, line);
     out << line << '\n';
-    char t[32];
-    while (std::getline(in, line)) {
-      const std::size_t comma = line.find(',');
-      std::snprintf(t, sizeof t, "%.6f", std::stod(line.substr(0, comma)) + offset_s);
-      out << t << line.substr(comma) << '\n';
-    }
+    while (std::getline(in, line))
+      if (const std::optional<std::string> kept = row(e.path().filename().string(), line)) out << *kept << '\n';
   }
+}
+
+// Every CSV file's time column moved by offset_s (a logger's clock: a GPS week's seconds).
+inline void copy_with_clock_moved(const std::filesystem::path& from, const std::filesystem::path& to, double offset_s) {
+  copy_drive_rows(from, to, [offset_s](const std::string&, const std::string& line) -> std::optional<std::string> {
+    const std::size_t comma = line.find(',');
+    char t[32];
+    std::snprintf(t, sizeof t, "%.6f", std::stod(line.substr(0, comma)) + offset_s);
+    return t + line.substr(comma);
+  });
 }
 
 }  // namespace ldvrig::test
