@@ -35,7 +35,14 @@ add_executable(nav_tests
   nav/simulator_floor_test.cpp
 )
 target_link_libraries(nav_tests PRIVATE ldvrig_nav_bench_fit ldvrig_nav_simulator ldvrig_nav_velocity_aided GTest::gmock GTest::gtest_main)
-gtest_discover_tests(nav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The sanitizers' build leaves out the nav tests that only repeat the same arithmetic at length
+# (many seeds of a drive; ten minutes at a thousand sub-steps a second): 10 to 130 s each under
+# ASan, where the shorter nav tests run the same code. They run in the release preset.
+set(NAV_TESTS_RELEASE_ONLY "")
+if(LDVRIG_SANITIZE)
+  set(NAV_TESTS_RELEASE_ONLY "-CalibrationConsistency.*:ConingSculling.*AtTenHertz*:ContinuousImu.IncrementsConvergeWithTheirSubSteps")
+endif()
+gtest_discover_tests(nav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 TEST_FILTER "${NAV_TESTS_RELEASE_ONLY}")
 
 add_executable(rig_tests rig/bench_session_test.cpp rig/belt_test.cpp rig/modbus_link_test.cpp rig/register_map_test.cpp rig/stage_test.cpp
   rig/station_config_test.cpp rig/watchdog_bound_test.cpp rig/fault_injection_test.cpp rig/independent_client_test.cpp rig/rtu_late_reply_test.cpp
@@ -106,11 +113,14 @@ target_compile_definitions(station_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ld
   LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs" LDVRIG_JUNIT_SCHEMAS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/junit-schemas")
 add_dependencies(station_tests ldvrig)
 gtest_discover_tests(station_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-# The station page in headless Chromium, as an operator uses it (tests/browser/station_page_test.py).
-add_test(NAME StationPage.AnOperatorRunsToPassAbortsSeesAFailAfterARestartIsAskedAgainAfterIdleAndCannotStartWithTheGuardOpen
-  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/station_page_test.py $<TARGET_FILE:ldvrig>
-          ${CMAKE_CURRENT_SOURCE_DIR}/rig/plans/fat-quick.toml ${CMAKE_CURRENT_BINARY_DIR}/station-page)
-set_tests_properties(StationPage.AnOperatorRunsToPassAbortsSeesAFailAfterARestartIsAskedAgainAfterIdleAndCannotStartWithTheGuardOpen PROPERTIES TIMEOUT 600)
+# The station page in headless Chromium, as an operator uses it (tests/browser/station_page_test.py):
+# in the release preset only (90 s; the sanitizers' build runs the server's code in StationApi).
+if(NOT LDVRIG_SANITIZE AND NOT LDVRIG_FUZZ)
+  add_test(NAME StationPage.AnOperatorRunsToPassAbortsSeesAFailAfterARestartIsAskedAgainAfterIdleAndCannotStartWithTheGuardOpen
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/station_page_test.py $<TARGET_FILE:ldvrig>
+            ${CMAKE_CURRENT_SOURCE_DIR}/rig/plans/fat-quick.toml ${CMAKE_CURRENT_BINARY_DIR}/station-page)
+  set_tests_properties(StationPage.AnOperatorRunsToPassAbortsSeesAFailAfterARestartIsAskedAgainAfterIdleAndCannotStartWithTheGuardOpen PROPERTIES TIMEOUT 600)
+endif()
 
 # The installed program and its data, from a fresh prefix (tests/install/install_test.sh).
 add_test(NAME Install.TheInstalledProgramFindsItsDataUnderItsPrefix COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR})
