@@ -25,6 +25,7 @@ add_executable(ldvrig
   app/did_you_mean.cpp
   app/ldv_commands.cpp
   app/hidden_passwords.cpp
+  app/import_command.cpp
   app/interlocks_json.cpp
   app/junit_output.cpp
   app/main.cpp
@@ -47,7 +48,7 @@ add_executable(ldvrig
   app/simulated_bench.cpp
   app/simulated_ldv_bench.cpp
 )
-target_link_libraries(ldvrig PRIVATE ldvrig_procedures ldvrig_station ldvrig_nav_files ldvrig_nav_velocity_aided ldvrig_fixtures ldvrig_emulated_ldv
+target_link_libraries(ldvrig PRIVATE ldvrig_nav_importers ldvrig_procedures ldvrig_station ldvrig_nav_files ldvrig_nav_velocity_aided ldvrig_fixtures ldvrig_emulated_ldv
   ldvrig_ldv_conformance CLI11::CLI11)
 target_include_directories(ldvrig PRIVATE ${CMAKE_BINARY_DIR}/generated)
 install(TARGETS ldvrig RUNTIME DESTINATION bin)

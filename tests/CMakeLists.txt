@@ -19,6 +19,7 @@ add_executable(nav_tests
   nav/earth_test.cpp
   nav/ins_error_model_test.cpp
   nav/imu_gaps_test.cpp
+  nav/importers_test.cpp
   nav/insmech_test.cpp
   nav/integrated_navigation_test.cpp
   nav/ldv_calibration_test.cpp
@@ -34,7 +35,8 @@ add_executable(nav_tests
   nav/sensor_models_test.cpp
   nav/simulator_floor_test.cpp
 )
-target_link_libraries(nav_tests PRIVATE ldvrig_nav_bench_fit ldvrig_nav_simulator ldvrig_nav_velocity_aided GTest::gmock GTest::gtest_main)
+target_link_libraries(nav_tests PRIVATE ldvrig_nav_importers ldvrig_nav_bench_fit ldvrig_nav_simulator ldvrig_nav_velocity_aided GTest::gmock GTest::gtest_main)
+target_compile_definitions(nav_tests PRIVATE LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
 # The sanitizers' build leaves out the nav tests that only repeat the same arithmetic at length
 # (many seeds of a drive; ten minutes at a thousand sub-steps a second): 10 to 130 s each under
 # ASan, where the shorter nav tests run the same code. They run in the release preset.
@@ -95,7 +97,7 @@ gtest_discover_tests(postgres_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 
   ENVIRONMENT "LDVRIG_TEST_PGHOST=${LDVRIG_TEST_PGHOST}")
 
 add_executable(cli_tests rig/cli_test.cpp rig/procedure_test.cpp rig/bad_inputs_test.cpp
-  rig/full_disk_test.cpp rig/fleet_report_page_test.cpp rig/drive_format_doc_test.cpp rig/calibration_file_test.cpp
+  rig/full_disk_test.cpp rig/fleet_report_page_test.cpp rig/drive_format_doc_test.cpp rig/calibration_file_test.cpp rig/import_cli_test.cpp
   rig/interlock_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE ldvrig_procedures ldvrig_nav_files ldvrig_fixtures GTest::gmock GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans"

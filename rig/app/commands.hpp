@@ -43,6 +43,7 @@ void add_results_command(CLI::App& app, const GlobalOptions& global);
 void add_plan_command(CLI::App& app, const GlobalOptions& global);
 void add_navigate_command(CLI::App& app, const GlobalOptions& global);
 void add_serve_command(CLI::App& app, const GlobalOptions& global);
+void add_import_command(CLI::App& app, const GlobalOptions& global);
 
 // Where results go unless --db says otherwise: $XDG_DATA_HOME/ldvrig/results.db (~/.local/share/...).
 std::filesystem::path default_results_db();

@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();
   ldvrig::app::add_sim_drive_command(app, global);
+  ldvrig::app::add_import_command(app, global);
   ldvrig::app::add_ins_command(app, global);
   ldvrig::app::add_dr_command(app, global);
   ldvrig::app::add_calibrate_command(app, global);

@@ -126,6 +126,25 @@ nlohmann::json calibration_json(const nav::LdvErrors& e) {
           {"scale", e.scale}};
 }
 
+nlohmann::json imu_spec_json(const nav::ImuSpec& imu) {
+  return {{"gyro_bias_deg_h", imu.gyro_bias_deg_h}, {"accel_bias_ug", imu.accel_bias_ug}, {"arw_deg_rth", imu.arw_deg_rth},
+          {"vrw_ug_rthz", imu.vrw_ug_rthz}, {"gyro_bias_instability_deg_h", imu.gyro_bias_instability_deg_h},
+          {"accel_bias_instability_ug", imu.accel_bias_instability_ug}, {"bias_correlation_s", imu.bias_correlation_s}};
+}
+
+nlohmann::json imported_drive_json(const ImportedDrive& d, const std::string& command_line) {
+  nlohmann::json j = {
+      {"format", "ldvrig-drive"},
+      {"format_version", kDriveFormatVersion},
+      {"generator", {{"software", software_json()}, {"command_line", command_line}, {"import", d.import_report}}},
+      {"static_s", d.static_s},
+  };
+  if (d.imu) j["imu"] = imu_spec_json(*d.imu);
+  if (d.imu_rate_hz) j["rates_hz"]["imu"] = *d.imu_rate_hz;
+  if (d.gnss_antenna_b) j["gnss"]["antenna_m"] = vec3_json(*d.gnss_antenna_b);
+  return j;
+}
+
 nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::SimulationSummary& s,
                                     const std::string& command_line) {
   nlohmann::json outages = nlohmann::json::array();
@@ -140,9 +159,7 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
       {"format_version", kDriveFormatVersion},
       {"generator", {{"software", software_json()}, {"command_line", command_line}, {"scenario", c.name}, {"seed", c.seed}}},
       {"static_s", c.static_s},
-      {"imu", {{"gyro_bias_deg_h", c.imu.gyro_bias_deg_h}, {"accel_bias_ug", c.imu.accel_bias_ug}, {"arw_deg_rth", c.imu.arw_deg_rth},
-               {"vrw_ug_rthz", c.imu.vrw_ug_rthz}, {"gyro_bias_instability_deg_h", c.imu.gyro_bias_instability_deg_h},
-               {"accel_bias_instability_ug", c.imu.accel_bias_instability_ug}, {"bias_correlation_s", c.imu.bias_correlation_s}}},
+      {"imu", imu_spec_json(c.imu)},
       {"gnss", {{"antenna_m", vec3_json(c.gnss.antenna_b)}}},
       {"vehicle", {{"no_slip_point_m", vec3_json(c.no_slip_point_b)}}},
       {"rates_hz", {{"imu", c.imu_hz}, {"ldv", c.ldv.rate_hz}, {"gnss", c.gnss.rate_hz}, {"truth", c.truth_hz}}},
@@ -184,6 +201,20 @@ nav::ImuSpec imu_spec_in(const nlohmann::json& j, const std::filesystem::path& f
 }
 
 }  // namespace
+
+nav::ImuSpec read_imu_spec_file(const std::filesystem::path& file) {
+  const nlohmann::json j = read_json_object(file);
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const std::string& key : kDriveJsonKeys)
+      if (key.starts_with("imu.")) k.push_back(key);
+    return k;
+  }();
+  refuse_unknown_json_keys(j, keys, file);
+  if (!has_key(j, "imu", file))
+    throw InputError(file.string() + ": no key 'imu': the file holds drive.json's imu section, {\"imu\": {\"gyro_bias_deg_h\": ...}}");
+  return imu_spec_in(j, file);
+}
 
 DriveInfo read_drive_info(const std::filesystem::path& dir) {
   DriveInfo info;

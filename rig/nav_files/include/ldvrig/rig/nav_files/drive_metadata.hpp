@@ -17,6 +17,19 @@ namespace ldvrig::rig {
 nlohmann::json simulated_drive_json(const nav::ScenarioConfig& config, const nav::SimulationSummary& summary,
                                     const std::string& command_line);
 
+// What an import (ldvrig import) knows of the drive it wrote: drive.json is made of it.
+struct ImportedDrive {
+  double static_s = 0.0;
+  std::optional<double> imu_rate_hz;
+  std::optional<nav::ImuSpec> imu;
+  std::optional<nav::Vec3> gnss_antenna_b;
+  nlohmann::json import_report;  // generator.import: the format, the sources, what was read and skipped
+};
+nlohmann::json imported_drive_json(const ImportedDrive& drive, const std::string& command_line);
+nlohmann::json imu_spec_json(const nav::ImuSpec& imu);  // drive.json's imu section
+// A file holding drive.json's imu section, {"imu": {...}}, read and checked as drive.json's is.
+nav::ImuSpec read_imu_spec_file(const std::filesystem::path& file);
+
 struct DriveInfo {
   std::optional<std::string> ldv_serial;  // ldv.serial: the LDV that recorded the drive
   double static_s = 780.0;

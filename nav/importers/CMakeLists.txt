@@ -1,0 +1,7 @@
+# importers: recorders' logs read into a drive folder's records (docs/drive-format.md, "Importing").
+find_package(ZLIB REQUIRED)
+add_library(ldvrig_nav_importers src/checked_import.cpp src/gps_time_line.cpp src/kf_gins_text.cpp src/novatel_ascii.cpp
+  src/recorder_frames.cpp src/static_period_finder.cpp src/text_source.cpp)
+target_include_directories(ldvrig_nav_importers PUBLIC include)
+target_link_libraries(ldvrig_nav_importers PUBLIC ldvrig_nav_drive_files PRIVATE ZLIB::ZLIB)
+ldvrig_layer_check(ldvrig_nav_importers)
