@@ -10,8 +10,10 @@
 #include "finite_checks.hpp"
 #include "ldvrig/nav/importers/checked_import.hpp"
 #include "ldvrig/nav/importers/kf_gins_text.hpp"
+#include "ldvrig/nav/importers/matlab_columns.hpp"
 #include "ldvrig/nav/importers/novatel_ascii.hpp"
 #include "ldvrig/rig/files/json_file.hpp"
+#include "ldvrig/rig/nav_files/matlab_mapping_file.hpp"
 #include "progress_bar.hpp"
 
 namespace ldvrig::app {
@@ -146,6 +148,22 @@ void add_import_command(CLI::App& app, const GlobalOptions& global) {
       if (kf->sources.size() == 3) files.reference = kf->sources[2];
       nav::import_kf_gins(files, line, out, &progress);
       return nlohmann::json::object();
+    }, global);
+  });
+
+  auto mat = std::make_shared<ImportOptions>();
+  CLI::App* mat_cmd = cmd->add_subcommand(
+      "matlab", "MATLAB files (v5, through libmatio), the variables named by a mapping file (TOML: docs/drive-format.md)");
+  mat_cmd->add_option("mapping", mat->sources, "MAPPING.toml (its MAT files named relative to it)")->required()->expected(1)
+      ->check(CLI::ExistingFile);
+  add_common_options(mat_cmd, *mat);
+  mat_cmd->callback([mat, &global] {
+    const nav::MatlabMapping mapping = rig::read_matlab_mapping(mat->sources.front());
+    run_import("matlab", *mat, [&](nav::GpsTimeLine& line, nav::DriveSink& out, nav::ImportProgress&) {
+      nav::import_matlab(mapping, line, out);
+      nlohmann::json files = {{"imu", mapping.imu.file.string()}, {"gnss", mapping.gnss.file.string()}};
+      if (mapping.reference) files["reference"] = mapping.reference->file.string();
+      return nlohmann::json{{"mat_files", files}};
     }, global);
   });
 

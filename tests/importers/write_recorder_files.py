@@ -5,7 +5,9 @@ it names describe them, not from ldvrig's code: an independent writer for the im
 
   write_recorder_files.py FORMAT DRIVE OUT_DIR --week W --first-sow S [--imu-log LOG] [--damage KIND]
 
-FORMAT is kf-gins or novatel. The drive's time is moved so that its first IMU sample lies at GPS
+FORMAT is kf-gins, novatel or matlab (MAT v5 files through scipy.io.savemat, with the mapping file
+that names their variables: the IMU in a struct of forward-right-down fields as increments,
+imu.mat, or as rates in deg/s and m/s^2, imu_rates.mat with mapping-rates.toml). The drive's time is moved so that its first IMU sample lies at GPS
 week W, S seconds of week (a rollover follows where S is near 604800). LOG is the NovAtel IMU
 log, RAWIMUSXA (the default, HG1700_AG58) or RAWIMUSA (which does not name the IMU). KIND damages the IMU
 source: truncate (its last line cut in its last number, no newline), checksum (one line's text
@@ -150,9 +152,92 @@ def write_novatel(drive, out, shift, week0, damage, imu_log):
         f.writelines(lines)
 
 
+def write_matlab(drive, out, shift):
+    import numpy as np
+    import scipy.io as sio
+    imu = rows(os.path.join(drive, "imu.csv"))
+    t = np.array([(r["t"] + shift) % WEEK_S for r in imu])
+    col = lambda k, sign=1.0: np.array([[sign * r[k] for r in imu]])  # 1 x N, as MATLAB's row vectors
+    # Forward-right-down: x forward (b's y), y right (b's x), z down.
+    sio.savemat(os.path.join(out, "imu.mat"), {
+        "IMU_second": np.array([t]),
+        "dth": {"x": col("dtheta_y"), "y": col("dtheta_x"), "z": col("dtheta_z", -1.0)},
+        "dvel": {"x": col("dv_y"), "y": col("dv_x"), "z": col("dv_z", -1.0)}}, do_compression=True)
+    dt = np.diff(np.array([r["t"] for r in imu]), prepend=imu[0]["t"] - (imu[1]["t"] - imu[0]["t"]))
+    sio.savemat(os.path.join(out, "imu_rates.mat"), {
+        "IMU_second": np.array([t]),
+        "w": {"x": np.degrees(col("dtheta_x") / dt), "y": np.degrees(col("dtheta_y") / dt), "z": np.degrees(col("dtheta_z") / dt)},
+        "f": {"x": col("dv_x") / dt, "y": col("dv_y") / dt, "z": col("dv_z") / dt}})
+    gnss = rows(os.path.join(drive, "gnss.csv"))
+    colg = lambda k, scale=1.0, add=0.0: np.array([[r[k] * scale + add for r in gnss]]).T  # N x 1 columns
+    sio.savemat(os.path.join(out, "gnss.mat"), {
+        "GPS_second": np.array([[(r["t"] + shift) % WEEK_S for r in gnss]]).T,
+        "lat": colg("lat_deg"), "lon": colg("lon_deg"), "alt": colg("h_m", add=-UNDULATION),
+        "sd_e": colg("sigma_e_m"), "sd_n": colg("sigma_n_m"), "sd_u": colg("sigma_u_m")})
+    truth = rows(os.path.join(drive, "truth.csv"))
+    colt = lambda k, scale=1.0: np.array([[r[k] * scale for r in truth]]).T
+    sio.savemat(os.path.join(out, "ref.mat"), {
+        "INS_second": np.array([[(r["t"] + shift) % WEEK_S for r in truth]]).T,
+        "INS_Lat": np.radians(colt("lat_deg")), "INS_Long": np.radians(colt("lon_deg")), "INS_Alt": colt("h_m"),
+        "INS_ve": colt("ve"), "INS_vn": colt("vn"), "INS_vu": colt("vu"),
+        "INS_Roll": np.radians(colt("roll_deg")), "INS_Pitch": np.radians(colt("pitch_deg")), "INS_Azi": np.radians(colt("yaw_deg", -1.0))})
+    common = """
+[gnss]
+file = "gnss.mat"
+t = "GPS_second"
+lat = "lat"
+lon = "lon"
+h = "alt"
+h_offset_m = %r
+sigma_e = "sd_e"
+sigma_n = "sd_n"
+sigma_u = "sd_u"
+
+[reference]
+file = "ref.mat"
+t = "INS_second"
+angle_unit = "rad"
+lat = "INS_Lat"
+lon = "INS_Long"
+h = "INS_Alt"
+ve = "INS_ve"
+vn = "INS_vn"
+vu = "INS_vu"
+roll = "INS_Roll"
+pitch = "INS_Pitch"
+heading = "INS_Azi"
+heading_is = "azimuth"
+""" % UNDULATION
+    with open(os.path.join(out, "mapping.toml"), "w") as f:
+        f.write("""[imu]
+file = "imu.mat"
+t = "IMU_second"
+kind = "increments"
+gyro_x = "dth.y"
+gyro_y = "dth.x"
+gyro_z = "-dth.z"
+accel_x = "dvel.y"
+accel_y = "dvel.x"
+accel_z = "-dvel.z"
+""" + common)
+    with open(os.path.join(out, "mapping-rates.toml"), "w") as f:
+        f.write("""[imu]
+file = "imu_rates.mat"
+t = "IMU_second"
+kind = "rates"
+gyro_unit = "deg/s"
+gyro_x = "w.x"
+gyro_y = "w.y"
+gyro_z = "w.z"
+accel_x = "f.x"
+accel_y = "f.y"
+accel_z = "f.z"
+""" + common)
+
+
 def main():
     a = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    a.add_argument("format", choices=["kf-gins", "novatel"])
+    a.add_argument("format", choices=["kf-gins", "novatel", "matlab"])
     a.add_argument("drive")
     a.add_argument("out")
     a.add_argument("--week", type=int, required=True)
@@ -165,6 +250,8 @@ def main():
     shift = o.first_sow - first_t
     if o.format == "kf-gins":
         write_kf_gins(o.drive, o.out, shift, o.damage)
+    elif o.format == "matlab":
+        write_matlab(o.drive, o.out, shift)
     else:
         write_novatel(o.drive, o.out, shift, o.week, o.damage, o.imu_log)
 

@@ -25,7 +25,8 @@ namespace {
 constexpr double kWeekS = 604800.0, kFirstSow = 604650.0;  // the week rolls over 150 s into the drive
 constexpr double kCountGyroRad = 0x1p-33, kCountAccelMps = 0x1p-27 * 0.3048;  // HG1700_AG58
 
-std::string writer() { return std::string("python3 ") + LDVRIG_TEST_SOURCE_DIR + "/importers/write_recorder_files.py"; }
+// Debian's python3, whose numpy and scipy write the MAT files (scripts/install-deps.sh).
+std::string writer() { return std::string("/usr/bin/python3 ") + LDVRIG_TEST_SOURCE_DIR + "/importers/write_recorder_files.py"; }
 
 int write_sources(const std::string& format, const fs::path& drive, const fs::path& out, const std::string& extra = "") {
   return std::system((writer() + " " + format + " " + drive.string() + " " + out.string() + " --week 2200 --first-sow " +
@@ -219,4 +220,37 @@ TEST_F(Import, TheImuSpecIsCheckedAsDriveJsonsIsAndRawImusaNeedsItsImuType) {
   const Result typed = run_ldvrig(nv + " --imu-type HG1700_AG58", scratch_.path());
   ASSERT_EQ(typed.exit_code, 0) << typed.err;
   EXPECT_EQ(nav::read_all<nav::ImuSample>(out).size(), nav::read_all<nav::ImuSample>(first_minute).size());
+}
+
+// MAT files that scipy wrote (the IMU in structs of forward-right-down fields, one of them negated;
+// positions in radians, heights above sea level), their variables named by a mapping file: the
+// drive they were written from. As rates, the increments are the trapezoid over each interval.
+TEST_F(Import, MatlabFilesNamedByAMappingFileAreTheDriveTheyWereWrittenFrom) {
+  const fs::path src = scratch_.path() / "matlab", out = scratch_.path() / "mat";
+  ASSERT_EQ(write_sources("matlab", drive(), src), 0);
+  const Result r = run_ldvrig("-q import matlab " + (src / "mapping.toml").string() + " --out " + out.string(), scratch_.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_same_records(out, drive(), 0.0, 0.0, 1e-9);
+  EXPECT_EQ(json_at(out / "drive.json")["generator"]["import"]["format"], "matlab");
+
+  const fs::path rates = scratch_.path() / "rates";
+  const Result rr = run_ldvrig("-q import matlab " + (src / "mapping-rates.toml").string() + " --out " + rates.string(), scratch_.path());
+  ASSERT_EQ(rr.exit_code, 0) << rr.err;
+  const auto a = nav::read_all<nav::ImuSample>(rates), b = nav::read_all<nav::ImuSample>(drive());
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t k = 1; k < a.size(); ++k)
+    worst = std::max(worst, (a[k].dtheta - 0.5 * (b[k - 1].dtheta + b[k].dtheta)).norm() + (a[k].dv - 0.5 * (b[k - 1].dv + b[k].dv)).norm());
+  EXPECT_LT(worst, 1e-8);  // the intervals of seconds of week near 604800 carry 1e-10 s of rounding
+
+  // A misspelt key, a variable the file does not hold: errors that say so.
+  std::string mapping = slurp(src / "mapping.toml");
+  std::ofstream(src / "typo.toml") << std::string(mapping).replace(mapping.find("h_offset_m"), 10, "h_ofset_m");
+  const Result typo = run_ldvrig("-q import matlab " + (src / "typo.toml").string() + " --out " + out.string(), scratch_.path());
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_THAT(typo.err, HasSubstr("gnss.h_ofset_m: unknown key; did you mean h_offset_m?"));
+  std::ofstream(src / "missing.toml") << std::string(mapping).replace(mapping.find("\"dvel.x\""), 8, "\"dvel.q\"");
+  const Result missing = run_ldvrig("-q import matlab " + (src / "missing.toml").string() + " --out " + out.string(), scratch_.path());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr((src / "imu.mat").string() + ": dvel.q (accel_y): no field q"));
 }
