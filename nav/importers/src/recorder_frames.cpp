@@ -1,5 +1,8 @@
 #include "ldvrig/nav/importers/recorder_frames.hpp"
 
+#include <cmath>
+#include <numbers>
+
 namespace ldvrig::nav {
 
 Euler euler_from_frd_ned(double roll, double pitch, double yaw) {
@@ -8,6 +11,13 @@ Euler euler_from_frd_ned(double roll, double pitch, double yaw) {
   Mat3 swap;
   swap << 0, 1, 0, 1, 0, 0, 0, 0, -1;
   return euler_from_dcm(swap * C_frd_ned * swap);
+}
+
+Euler euler_from_span(double roll, double pitch, double azimuth) {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  double yaw = std::remainder(-azimuth, kTwoPi);
+  if (yaw <= -std::numbers::pi) yaw += kTwoPi;
+  return {pitch, roll, yaw};
 }
 
 }  // namespace ldvrig::nav

@@ -15,7 +15,7 @@ inline Vec3 enu_from_ned(const Vec3& ned) { return {ned.y(), ned.x(), -ned.z()};
 Euler euler_from_frd_ned(double roll, double pitch, double yaw);
 
 // NovAtel SPAN: the IMU frame is ldvrig's b (x right, y forward, z up) and the attitude is
-// ldvrig's convention with the azimuth clockwise from North, rad.
-inline Euler euler_from_span(double roll, double pitch, double azimuth) { return {pitch, roll, -azimuth}; }
+// ldvrig's convention with the azimuth clockwise from North, rad; the yaw in (-pi, pi].
+Euler euler_from_span(double roll, double pitch, double azimuth);
 
 }  // namespace ldvrig::nav
