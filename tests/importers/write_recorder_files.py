@@ -208,31 +208,14 @@ pitch = "INS_Pitch"
 heading = "INS_Azi"
 heading_is = "azimuth"
 """ % UNDULATION
-    with open(os.path.join(out, "mapping.toml"), "w") as f:
-        f.write("""[imu]
-file = "imu.mat"
-t = "IMU_second"
-kind = "increments"
-gyro_x = "dth.y"
-gyro_y = "dth.x"
-gyro_z = "-dth.z"
-accel_x = "dvel.y"
-accel_y = "dvel.x"
-accel_z = "-dvel.z"
-""" + common)
+    def imu_section(mat, kind, unit, gyro, accel):
+        names = "".join('%s_%s = "%s"\n' % (what, axis, name) for what, names in (("gyro", gyro), ("accel", accel))
+                        for axis, name in zip("xyz", names))
+        return '[imu]\nfile = "%s"\nt = "IMU_second"\nkind = "%s"\n%s%s' % (mat, kind, unit, names)
+    with open(os.path.join(out, "mapping.toml"), "w") as f:  # b's x is forward-right-down's y, its z minus z
+        f.write(imu_section("imu.mat", "increments", "", ["dth.y", "dth.x", "-dth.z"], ["dvel.y", "dvel.x", "-dvel.z"]) + common)
     with open(os.path.join(out, "mapping-rates.toml"), "w") as f:
-        f.write("""[imu]
-file = "imu_rates.mat"
-t = "IMU_second"
-kind = "rates"
-gyro_unit = "deg/s"
-gyro_x = "w.x"
-gyro_y = "w.y"
-gyro_z = "w.z"
-accel_x = "f.x"
-accel_y = "f.y"
-accel_z = "f.z"
-""" + common)
+        f.write(imu_section("imu_rates.mat", "rates", 'gyro_unit = "deg/s"\n', ["w.x", "w.y", "w.z"], ["f.x", "f.y", "f.z"]) + common)
 
 
 def main():

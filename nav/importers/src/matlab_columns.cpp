@@ -96,26 +96,33 @@ Columns read_columns(const std::filesystem::path& file, const std::vector<std::p
   return out;
 }
 
-// A record's row refused as a drive's reader would refuse it: "file: row N (t = ...): why".
+using Specs = std::vector<std::pair<std::string, const char*>>;
+
+// Each row of a record (its columns read, the first its time) handed to f(columns, row, t) with
+// its time on the time line; a row f refuses is an error "file: row N (t = ...): why", as a drive
+// reader would name it.
 template <class F>
-void row(const std::filesystem::path& file, std::size_t i, double t, F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    throw DriveFormatError(file.string() + ": row " + std::to_string(i + 1) + " (t = " + std::to_string(t) + "): " + e.what());
+void for_each_row(const std::filesystem::path& file, const Specs& specs, GpsTimeLine& line, F&& f) {
+  const Columns c = read_columns(file, specs);
+  GpsTimeLine::WeeklessSource clock(line);
+  for (std::size_t i = 0; i < c.rows; ++i) {
+    const double t = clock.from_seconds(c.c[0][i]);
+    try {
+      f(c, i, t);
+    } catch (const std::invalid_argument& e) {
+      throw DriveFormatError(file.string() + ": row " + std::to_string(i + 1) + " (t = " + std::to_string(t) + "): " + e.what());
+    }
   }
 }
 
 void import_imu(const MatlabImu& m, GpsTimeLine& line, DriveSink& out) {
-  const Columns c = read_columns(m.file, {{m.t, "t"}, {m.gyro[0], "gyro_x"}, {m.gyro[1], "gyro_y"}, {m.gyro[2], "gyro_z"},
-                                          {m.accel[0], "accel_x"}, {m.accel[1], "accel_y"}, {m.accel[2], "accel_z"}});
-  GpsTimeLine::WeeklessSource clock(line);
-  const auto at = [&](std::size_t i) -> std::pair<Vec3, Vec3> {  // evaluated: an Eigen expression would outlive its operands
-    return {Vec3(c.c[1][i], c.c[2][i], c.c[3][i]) * m.gyro_to_si, Vec3(c.c[4][i], c.c[5][i], c.c[6][i]) * m.accel_to_si};
-  };
+  const Specs specs{{m.t, "t"}, {m.gyro[0], "gyro_x"}, {m.gyro[1], "gyro_y"}, {m.gyro[2], "gyro_z"},
+                    {m.accel[0], "accel_x"}, {m.accel[1], "accel_y"}, {m.accel[2], "accel_z"}};
   double last_t = 0.0;
-  for (std::size_t i = 0; i < c.rows; ++i) {
-    const double t = clock.from_seconds(c.c[0][i]);
+  for_each_row(m.file, specs, line, [&](const Columns& c, std::size_t i, double t) {
+    const auto at = [&](std::size_t k) -> std::pair<Vec3, Vec3> {  // evaluated: an Eigen expression would outlive its operands
+      return {Vec3(c.c[1][k], c.c[2][k], c.c[3][k]) * m.gyro_to_si, Vec3(c.c[4][k], c.c[5][k], c.c[6][k]) * m.accel_to_si};
+    };
     const auto [w, f] = at(i);
     ImuSample s{t, w, f};
     if (m.rates) {
@@ -125,46 +132,38 @@ void import_imu(const MatlabImu& m, GpsTimeLine& line, DriveSink& out) {
       s.dtheta = 0.5 * (w0 + w) * dt;
       s.dv = 0.5 * (f0 + f) * dt;
     }
-    row(m.file, i, t, [&] { out.imu(s); });
+    out.imu(s);
     last_t = t;
-  }
+  });
 }
 
-std::vector<std::pair<std::string, const char*>> position_specs(const MatlabPositions& m) {
-  return {{m.t, "t"}, {m.lat, "lat"}, {m.lon, "lon"}, {m.h, "h"}};
+// The first columns of a record of positions: time, latitude, longitude, height.
+Specs position_specs(const MatlabPositions& m) { return {{m.t, "t"}, {m.lat, "lat"}, {m.lon, "lon"}, {m.h, "h"}}; }
+Geodetic position_at(const Columns& c, std::size_t i, const MatlabPositions& m) {
+  return {c.c[1][i] * m.angle_to_rad, c.c[2][i] * m.angle_to_rad, c.c[3][i] + m.h_offset_m};
 }
 
 void import_gnss(const MatlabGnss& m, GpsTimeLine& line, DriveSink& out) {
-  auto specs = position_specs(m);
+  Specs specs = position_specs(m);
   const char* sigma_roles[3] = {"sigma_e", "sigma_n", "sigma_u"};
   for (int k = 0; k < 3; ++k)
     if (m.sigma[k]) specs.emplace_back(*m.sigma[k], sigma_roles[k]);
-  const Columns c = read_columns(m.file, specs);
-  GpsTimeLine::WeeklessSource clock(line);
-  for (std::size_t i = 0; i < c.rows; ++i) {
-    GnssFix f;
-    f.t = clock.from_seconds(c.c[0][i]);
-    f.pos = {c.c[1][i] * m.angle_to_rad, c.c[2][i] * m.angle_to_rad, c.c[3][i] + m.h_offset_m};
+  for_each_row(m.file, specs, line, [&](const Columns& c, std::size_t i, double t) {
+    GnssFix f{t, position_at(c, i, m), Vec3::Zero()};
     std::size_t next = 4;
     for (int k = 0; k < 3; ++k) f.sigma_enu[k] = m.sigma[k] ? c.c[next++][i] : (k < 2 ? m.sigma_horizontal_m : m.sigma_up_m);
-    row(m.file, i, f.t, [&] { out.gnss(f); });
-  }
+    out.gnss(f);
+  });
 }
 
 void import_reference(const MatlabReference& m, GpsTimeLine& line, DriveSink& out) {
-  auto specs = position_specs(m);
+  Specs specs = position_specs(m);
   specs.insert(specs.end(), {{m.v[0], "ve"}, {m.v[1], "vn"}, {m.v[2], "vu"}, {m.roll, "roll"}, {m.pitch, "pitch"}, {m.heading, "heading"}});
-  const Columns c = read_columns(m.file, specs);
-  GpsTimeLine::WeeklessSource clock(line);
-  for (std::size_t i = 0; i < c.rows; ++i) {
-    TruthSample r;
-    r.t = clock.from_seconds(c.c[0][i]);
-    r.pos = {c.c[1][i] * m.angle_to_rad, c.c[2][i] * m.angle_to_rad, c.c[3][i] + m.h_offset_m};
-    r.v_n = Vec3(c.c[4][i], c.c[5][i], c.c[6][i]);
+  for_each_row(m.file, specs, line, [&](const Columns& c, std::size_t i, double t) {
     const double roll = c.c[7][i] * m.angle_to_rad, pitch = c.c[8][i] * m.angle_to_rad, heading = c.c[9][i] * m.angle_to_rad;
-    r.attitude = m.heading_is_azimuth ? euler_from_span(roll, pitch, heading) : Euler{pitch, roll, heading};
-    row(m.file, i, r.t, [&] { out.truth(r); });
-  }
+    out.truth({t, position_at(c, i, m), Vec3(c.c[4][i], c.c[5][i], c.c[6][i]),
+               m.heading_is_azimuth ? euler_from_span(roll, pitch, heading) : Euler{pitch, roll, heading}});
+  });
 }
 
 }  // namespace
