@@ -253,4 +253,10 @@ TEST_F(Import, MatlabFilesNamedByAMappingFileAreTheDriveTheyWereWrittenFrom) {
   const Result missing = run_ldvrig("-q import matlab " + (src / "missing.toml").string() + " --out " + out.string(), scratch_.path());
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.err, HasSubstr((src / "imu.mat").string() + ": dvel.q (accel_y): no field q"));
+  const std::string before = slurp(out / "imu.csv");
+  fs::resize_file(src / "imu.mat", fs::file_size(src / "imu.mat") / 2);  // cut short in its second struct
+  const Result cut = run_ldvrig("-q import matlab " + (src / "mapping.toml").string() + " --out " + out.string(), scratch_.path());
+  EXPECT_EQ(cut.exit_code, 2);
+  EXPECT_THAT(cut.err, HasSubstr((src / "imu.mat").string() + ": dvel.y (accel_x): no such variable (the file holds IMU_second, dth; a file cut short"));
+  EXPECT_EQ(slurp(out / "imu.csv"), before);  // the drive imported before is left as it was
 }

@@ -36,7 +36,7 @@ class MatFileColumns {
     const std::string name = negate ? spec.substr(1) : spec;
     const std::string top = name.substr(0, name.find('.'));
     MatVar var(Mat_VarRead(file_.get(), top.c_str()), Mat_VarFree);
-    if (!var) fail(spec, role, "no such variable");
+    if (!var) fail(spec, role, "no such variable (the file holds " + variable_names() + "; a file cut short holds fewer)");
     const matvar_t* v = var.get();
     for (std::size_t from = top.size(); from < name.size();) {
       const std::size_t dot = name.find('.', from + 1);
@@ -65,6 +65,17 @@ class MatFileColumns {
       if (negate) out[i] = -out[i];
     }
     return out;
+  }
+
+  // The names of the file's variables that can be read, for an error.
+  std::string variable_names() {
+    std::string names;
+    Mat_Rewind(file_.get());
+    while (matvar_t* info = Mat_VarReadNextInfo(file_.get())) {
+      names += (names.empty() ? "" : ", ") + std::string(info->name ? info->name : "?");
+      Mat_VarFree(info);
+    }
+    return names.empty() ? "none" : names;
   }
 
   [[noreturn]] void fail(const std::string& spec, const char* role, const std::string& what) const {
