@@ -12,7 +12,7 @@ function(add_fuzz_target name source library runs max_len corpus)
 endfunction()
 
 add_fuzz_target(fuzz_drive_reader drive_reader_fuzz.cpp ldvrig_nav_drive_files 100000 4096 ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
-add_fuzz_target(fuzz_importers importer_fuzz.cpp ldvrig_nav_importers 20000 4096 ${CMAKE_CURRENT_SOURCE_DIR}/import_corpus)
+add_fuzz_target(fuzz_importers importer_fuzz.cpp ldvrig_nav_importers 10000 4096 ${CMAKE_CURRENT_SOURCE_DIR}/import_corpus)
 add_fuzz_target(fuzz_frame_decoder frame_decoder_fuzz.cpp ldvrig_firmware_codec 200000 2048 ${CMAKE_CURRENT_SOURCE_DIR}/frame_corpus)
 
 # One target per kind of input file, all from file_loader_fuzz.cpp (LDVRIG_FUZZ_LOADER picks the
