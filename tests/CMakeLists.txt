@@ -38,11 +38,11 @@ add_executable(nav_tests
 target_link_libraries(nav_tests PRIVATE ldvrig_nav_importers ldvrig_nav_bench_fit ldvrig_nav_simulator ldvrig_nav_velocity_aided GTest::gmock GTest::gtest_main)
 target_compile_definitions(nav_tests PRIVATE LDVRIG_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
 # The sanitizers' build leaves out the nav tests that only repeat the same arithmetic at length
-# (many seeds of a drive; ten minutes at a thousand sub-steps a second): 10 to 130 s each under
+# (many seeds of a drive; ten minutes at a thousand sub-steps a second; two-hour drives): 10 to 130 s each under
 # ASan, where the shorter nav tests run the same code. They run in the release preset.
 set(NAV_TESTS_RELEASE_ONLY "")
 if(LDVRIG_SANITIZE)
-  set(NAV_TESTS_RELEASE_ONLY "-CalibrationConsistency.*:ConingSculling.*AtTenHertz*:ContinuousImu.IncrementsConvergeWithTheirSubSteps")
+  set(NAV_TESTS_RELEASE_ONLY "-CalibrationConsistency.*:ConingSculling.*AtTenHertz*:ContinuousImu.IncrementsConvergeWithTheirSubSteps:SimulatorFloor.*:IntegratedNavigation.TenMinuteOutages*")
 endif()
 gtest_discover_tests(nav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 TEST_FILTER "${NAV_TESTS_RELEASE_ONLY}")
 

@@ -20,31 +20,6 @@ namespace ldvrig::app {
 
 namespace {
 
-// The files of an imported drive: imu.csv and gnss.csv always, truth.csv where the sources hold a
-// reference solution.
-class ImportWriter final : public nav::DriveSink {
- public:
-  explicit ImportWriter(std::filesystem::path dir) : dir_(std::move(dir)), imu_(dir_), gnss_(dir_) {}
-  void imu(const nav::ImuSample& s) override { imu_.write(s); }
-  void ldv(const nav::LdvSample&) override { throw std::logic_error("an importer wrote an LDV sample"); }
-  void gnss(const nav::GnssFix& f) override { gnss_.write(f); }
-  void truth(const nav::TruthSample& s) override {
-    if (!reference_) reference_.emplace(dir_);
-    reference_->write(s);
-  }
-  void close() {
-    imu_.close();
-    gnss_.close();
-    if (reference_) reference_->close();
-  }
-
- private:
-  std::filesystem::path dir_;
-  nav::CsvRecordWriter<nav::ImuSample> imu_;
-  nav::CsvRecordWriter<nav::GnssFix> gnss_;
-  std::optional<nav::CsvRecordWriter<nav::TruthSample>> reference_;
-};
-
 struct ImportOptions {
   std::vector<std::filesystem::path> sources;
   std::filesystem::path out;
@@ -68,7 +43,7 @@ void run_import(const std::string& format, const ImportOptions& o, const Importe
   const std::filesystem::path partial = o.out.string() + ".partial" + suffix, old = o.out.string() + ".old" + suffix;
   std::filesystem::remove_all(partial);
   try {
-    ImportWriter writer(partial);
+    nav::DriveWriter writer(partial);  // imu.csv, gnss.csv; truth.csv and odo.csv where the sources have them
     nav::CheckedImport checked(writer);
     nav::GpsTimeLine time_line;
     rig::ProgressBar bar("import " + format, !global.quiet);
@@ -98,14 +73,16 @@ void run_import(const std::string& format, const ImportOptions& o, const Importe
     nlohmann::json sources = nlohmann::json::array();
     for (const auto& s : o.sources) sources.push_back(std::filesystem::absolute(s).string());
     report["sources"] = sources;
-    report["records"] = {{"imu", n.imu}, {"gnss", n.gnss}, {"reference", n.reference}};
+    report["records"] = {{"imu", n.imu}, {"gnss", n.gnss}, {"reference", n.reference}, {"odometer", n.odometer}};
     report["imu_span_s"] = {{"from_t", *n.first_imu_t}, {"to_t", *n.last_imu_t}};
     report["static_s_from"] = o.static_s ? "--static-s" : "the IMU's first standstill";
     drive.import_report = report;
     rig::write_json_file(partial / "drive.json", rig::imported_drive_json(drive, global.command_line));
 
-    std::fprintf(stderr, "import: %zu IMU samples over %.1f s at %.4g Hz, %zu GNSS fixes, %zu reference records; static %.1f s (%s)\n",
-                 n.imu, span_s, *drive.imu_rate_hz, n.gnss, n.reference, drive.static_s,
+    std::fprintf(stderr,
+                 "import: %zu IMU samples over %.1f s at %.4g Hz, %zu GNSS fixes, %zu reference records, %zu odometer speeds; static %.1f s "
+                 "(%s)\n",
+                 n.imu, span_s, *drive.imu_rate_hz, n.gnss, n.reference, n.odometer, drive.static_s,
                  o.static_s ? "given" : "found from the IMU");
     if (!drive.imu)
       std::fprintf(stderr, "import: NOTE: no --imu-spec: drive.json gives no IMU data sheet, and the navigation commands will assume "
@@ -163,6 +140,7 @@ void add_import_command(CLI::App& app, const GlobalOptions& global) {
       nav::import_matlab(mapping, line, out);
       nlohmann::json files = {{"imu", mapping.imu.file.string()}, {"gnss", mapping.gnss.file.string()}};
       if (mapping.reference) files["reference"] = mapping.reference->file.string();
+      if (mapping.odometer) files["odometer"] = mapping.odometer->file.string();
       return nlohmann::json{{"mat_files", files}};
     }, global);
   });

@@ -22,6 +22,7 @@ class NullSink final : public DriveSink {
   void ldv(const LdvSample&) override {}
   void gnss(const GnssFix&) override {}
   void truth(const TruthSample&) override {}
+  void odometer(const OdometerSample&) override {}
 };
 
 const std::filesystem::path& input_file() {

@@ -181,6 +181,10 @@ def write_matlab(drive, out, shift):
         "INS_Lat": np.radians(colt("lat_deg")), "INS_Long": np.radians(colt("lon_deg")), "INS_Alt": colt("h_m"),
         "INS_ve": colt("ve"), "INS_vn": colt("vn"), "INS_vu": colt("vu"),
         "INS_Roll": np.radians(colt("roll_deg")), "INS_Pitch": np.radians(colt("pitch_deg")), "INS_Azi": np.radians(colt("yaw_deg", -1.0))})
+    # An odometer: the truth's speed over the ground in km/h, every tenth sample marked invalid.
+    speed = np.array([[math.hypot(r["ve"], r["vn"]) * 3.6 for r in truth]]).T
+    sio.savemat(os.path.join(out, "odo.mat"), {"ODO_second": np.array([[(r["t"] + shift) % WEEK_S for r in truth]]).T,
+                                               "ODO_kmh": speed, "ODO_ok": np.array([[i % 10 != 3 for i in range(len(truth))]]).T})
     common = """
 [gnss]
 file = "gnss.mat"
@@ -207,6 +211,13 @@ roll = "INS_Roll"
 pitch = "INS_Pitch"
 heading = "INS_Azi"
 heading_is = "azimuth"
+
+[odometer]
+file = "odo.mat"
+t = "ODO_second"
+speed = "ODO_kmh"
+speed_unit = "km/h"
+valid = "ODO_ok"
 """ % UNDULATION
     def imu_section(mat, kind, unit, gyro, accel):
         names = "".join('%s_%s = "%s"\n' % (what, axis, name) for what, names in (("gyro", gyro), ("accel", accel))

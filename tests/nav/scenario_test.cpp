@@ -39,6 +39,7 @@ struct Collect final : DriveSink {
   void ldv(const LdvSample& s) override { ldv_samples.push_back(s); }
   void gnss(const GnssFix& f) override { fixes.push_back(f); }
   void truth(const TruthSample& s) override { truths.push_back(s); }
+  void odometer(const OdometerSample&) override {}
 };
 }  // namespace
 

@@ -232,6 +232,13 @@ TEST_F(Import, MatlabFilesNamedByAMappingFileAreTheDriveTheyWereWrittenFrom) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_same_records(out, drive(), 0.0, 0.0, 1e-9);
   EXPECT_EQ(json_at(out / "drive.json")["generator"]["import"]["format"], "matlab");
+  const auto odo = nav::read_all<nav::OdometerSample>(out);  // the truth's speed in km/h, every tenth invalid
+  const auto truth = nav::read_all<nav::TruthSample>(drive());
+  ASSERT_EQ(odo.size(), truth.size());
+  for (std::size_t i = 0; i < odo.size(); i += 7) {
+    EXPECT_NEAR(odo[i].speed_mps, std::hypot(truth[i].v_n.x(), truth[i].v_n.y()), 1e-12);
+    EXPECT_EQ(odo[i].valid, i % 10 != 3) << i;
+  }
 
   const fs::path rates = scratch_.path() / "rates";
   const Result rr = run_ldvrig("-q import matlab " + (src / "mapping-rates.toml").string() + " --out " + rates.string(), scratch_.path());

@@ -50,14 +50,16 @@ template class CsvRecordWriter<ImuSample>;
 template class CsvRecordWriter<LdvSample>;
 template class CsvRecordWriter<GnssFix>;
 template class CsvRecordWriter<TruthSample>;
+template class CsvRecordWriter<OdometerSample>;
 
-DriveWriter::DriveWriter(const std::filesystem::path& dir) : imu_(dir), ldv_(dir), gnss_(dir), truth_(dir) {}
+DriveWriter::DriveWriter(const std::filesystem::path& dir) : dir_(dir), imu_(dir), gnss_(dir) {}
 
 void DriveWriter::close() {
   imu_.close();
-  ldv_.close();
   gnss_.close();
-  truth_.close();
+  if (ldv_) ldv_->close();
+  if (truth_) truth_->close();
+  if (odometer_) odometer_->close();
 }
 
 }  // namespace ldvrig::nav

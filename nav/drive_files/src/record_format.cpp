@@ -63,6 +63,17 @@ void RecordFormat<LdvSample>::to(const LdvSample& r, std::span<double> v) {
   v[3] = r.valid ? 1.0 : 0.0;
 }
 
+OdometerSample RecordFormat<OdometerSample>::from(std::span<const double> v) {
+  if (v[2] != 0.0 && v[2] != 1.0) throw std::invalid_argument("valid must be 0 or 1");
+  if (!(std::abs(v[1]) <= 100.0)) throw std::invalid_argument("speed_mps must lie in [-100, 100] (360 km/h)");
+  return {v[0], v[1], v[2] == 1.0};
+}
+void RecordFormat<OdometerSample>::to(const OdometerSample& r, std::span<double> v) {
+  v[0] = r.t;
+  v[1] = r.speed_mps;
+  v[2] = r.valid ? 1.0 : 0.0;
+}
+
 GnssFix RecordFormat<GnssFix>::from(std::span<const double> v) {
   GnssFix f;
   f.t = v[0];

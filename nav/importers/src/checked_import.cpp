@@ -68,6 +68,13 @@ void CheckedImport::truth(const TruthSample& s) {
   out_.truth(s);
 }
 
+void CheckedImport::odometer(const OdometerSample& s) {
+  check_as_read(s);
+  check_increasing(last_odometer_t_, s.t, "odometer");
+  ++counts_.odometer;
+  out_.odometer(s);
+}
+
 std::optional<double> CheckedImport::imu_interval_s() const {
   if (first_intervals_.empty()) return std::nullopt;
   std::vector<double> v = first_intervals_;

@@ -58,6 +58,9 @@ class MatFileColumns {
       case MAT_C_UINT32: append<mat_uint32_t>(v, n, out); break;
       case MAT_C_INT64: append<mat_int64_t>(v, n, out); break;
       case MAT_C_INT16: append<mat_int16_t>(v, n, out); break;
+      case MAT_C_UINT16: append<mat_uint16_t>(v, n, out); break;
+      case MAT_C_INT8: append<mat_int8_t>(v, n, out); break;
+      case MAT_C_UINT8: append<mat_uint8_t>(v, n, out); break;  // also MATLAB's logical arrays
       default: fail(spec, role, "not a numeric array");
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -177,12 +180,21 @@ void import_reference(const MatlabReference& m, GpsTimeLine& line, DriveSink& ou
   });
 }
 
+void import_odometer(const MatlabOdometer& m, GpsTimeLine& line, DriveSink& out) {
+  Specs specs{{m.t, "t"}, {m.speed, "speed"}};
+  if (m.valid) specs.emplace_back(*m.valid, "valid");
+  for_each_row(m.file, specs, line, [&](const Columns& c, std::size_t i, double t) {
+    out.odometer({t, c.c[1][i] * m.speed_to_si, !m.valid || c.c[2][i] != 0.0});
+  });
+}
+
 }  // namespace
 
 void import_matlab(const MatlabMapping& mapping, GpsTimeLine& time_line, DriveSink& out) {
   import_imu(mapping.imu, time_line, out);
   import_gnss(mapping.gnss, time_line, out);
   if (mapping.reference) import_reference(*mapping.reference, time_line, out);
+  if (mapping.odometer) import_odometer(*mapping.odometer, time_line, out);
 }
 
 }  // namespace ldvrig::nav

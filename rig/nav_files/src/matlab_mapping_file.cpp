@@ -74,6 +74,15 @@ nav::MatlabMapping read_matlab_mapping(const std::filesystem::path& file) {
       ref.heading_is_azimuth = convention == "azimuth";
       m.reference = ref;
     }
+    if (r.has("odometer")) {
+      nav::MatlabOdometer odo;
+      odo.file = r.file_beside("odometer.file");
+      odo.t = r.text("odometer.t");
+      odo.speed = r.text("odometer.speed");
+      odo.speed_to_si = unit(r, "odometer.speed_unit", {{"m/s", 1.0}, {"km/h", 1.0 / 3.6}, {"mph", 0.44704}}, "m/s");
+      if (r.has("odometer.valid")) odo.valid = r.text("odometer.valid");
+      m.odometer = odo;
+    }
     return m;
   });
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -84,23 +85,33 @@ class DriveSink {
   virtual void ldv(const LdvSample& s) = 0;
   virtual void gnss(const GnssFix& f) = 0;
   virtual void truth(const TruthSample& s) = 0;
+  virtual void odometer(const OdometerSample& s) = 0;
 };
 
-// Writes imu.csv, ldv.csv, gnss.csv and truth.csv into a folder (created if missing).
+// Writes a drive's files into a folder (created if missing): imu.csv and gnss.csv always, ldv.csv,
+// truth.csv and odo.csv where the drive has their records (an imported drive has no LDV, say).
 class DriveWriter final : public DriveSink {
  public:
   explicit DriveWriter(const std::filesystem::path& drive_dir);
   void imu(const ImuSample& s) override { imu_.write(s); }
-  void ldv(const LdvSample& s) override { ldv_.write(s); }
+  void ldv(const LdvSample& s) override { written(ldv_).write(s); }
   void gnss(const GnssFix& f) override { gnss_.write(f); }
-  void truth(const TruthSample& s) override { truth_.write(s); }
+  void truth(const TruthSample& s) override { written(truth_).write(s); }
+  void odometer(const OdometerSample& s) override { written(odometer_).write(s); }
   void close();
 
  private:
+  template <class Record>
+  CsvRecordWriter<Record>& written(std::optional<CsvRecordWriter<Record>>& w) {
+    if (!w) w.emplace(dir_);
+    return *w;
+  }
+  std::filesystem::path dir_;
   CsvRecordWriter<ImuSample> imu_;
-  CsvRecordWriter<LdvSample> ldv_;
   CsvRecordWriter<GnssFix> gnss_;
-  CsvRecordWriter<TruthSample> truth_;
+  std::optional<CsvRecordWriter<LdvSample>> ldv_;  // each of these made with its first record
+  std::optional<CsvRecordWriter<TruthSample>> truth_;
+  std::optional<CsvRecordWriter<OdometerSample>> odometer_;
 };
 
 }  // namespace ldvrig::nav

@@ -11,6 +11,13 @@ struct LdvSample {
   bool valid = true;
 };
 
+// A wheel-speed sensor's (odometer's) speed over the ground along the vehicle, as the car reports it.
+struct OdometerSample {
+  double t = 0.0;
+  double speed_mps = 0.0;
+  bool valid = true;  // an invalid sample's speed is not used
+};
+
 struct GnssFix {
   double t = 0.0;
   Geodetic pos;

@@ -34,6 +34,14 @@ struct RecordFormat<LdvSample> {
 };
 
 template <>
+struct RecordFormat<OdometerSample> {
+  static constexpr std::string_view kFile = "odo.csv";
+  static constexpr std::array<std::string_view, 3> kColumns{"t", "speed_mps", "valid"};
+  static OdometerSample from(std::span<const double> v);  // throws on valid not 0/1, a speed beyond 100 m/s
+  static void to(const OdometerSample& r, std::span<double> v);
+};
+
+template <>
 struct RecordFormat<GnssFix> {
   static constexpr std::string_view kFile = "gnss.csv";
   static constexpr std::array<std::string_view, 7> kColumns{"t", "lat_deg", "lon_deg", "h_m", "sigma_e_m", "sigma_n_m", "sigma_u_m"};

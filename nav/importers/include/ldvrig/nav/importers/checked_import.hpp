@@ -16,7 +16,7 @@
 namespace ldvrig::nav {
 
 struct ImportCounts {
-  std::size_t imu = 0, gnss = 0, reference = 0;
+  std::size_t imu = 0, gnss = 0, reference = 0, odometer = 0;
   std::optional<double> first_imu_t, last_imu_t;
 };
 
@@ -27,6 +27,7 @@ class CheckedImport final : public DriveSink {
   void ldv(const LdvSample& s) override;
   void gnss(const GnssFix& f) override;
   void truth(const TruthSample& s) override;  // a reference solution (INSPVAXA, KF-GINS's truth file)
+  void odometer(const OdometerSample& s) override;
 
   const ImportCounts& counts() const { return counts_; }
   // The median of the first thousand IMU intervals, s; none before two samples.
@@ -36,7 +37,7 @@ class CheckedImport final : public DriveSink {
  private:
   DriveSink& out_;
   ImportCounts counts_;
-  std::optional<double> last_gnss_t_, last_reference_t_;
+  std::optional<double> last_gnss_t_, last_reference_t_, last_odometer_t_;
   std::vector<double> first_intervals_;
   StaticPeriodFinder static_finder_;
 };

@@ -40,10 +40,20 @@ struct MatlabReference : MatlabPositions {
   bool heading_is_azimuth = true;  // clockwise from North (SPAN's), else ldvrig's yaw
 };
 
+// A wheel-speed sensor's speed (odo.csv); every sample valid unless a variable says which are
+// (non-zero: valid).
+struct MatlabOdometer {
+  std::filesystem::path file;
+  std::string t, speed;
+  std::optional<std::string> valid;
+  double speed_to_si = 1.0;
+};
+
 struct MatlabMapping {
   MatlabImu imu;
   MatlabGnss gnss;
   std::optional<MatlabReference> reference;
+  std::optional<MatlabOdometer> odometer;
 };
 
 void import_matlab(const MatlabMapping& mapping, GpsTimeLine& time_line, DriveSink& out);
