@@ -93,8 +93,7 @@ TEST(CsvReader, OdometerSpeedsAndTheirValidityAreChecked) {
   write(d.path() / "odo.csv", "t,speed_mps,valid\n0,12.5,1\n1,0,0\n");
   const std::vector<OdometerSample> odo = read_all<OdometerSample>(d.path());
   ASSERT_EQ(odo.size(), 2u);
-  EXPECT_EQ(odo[0].speed_mps, 12.5);
-  EXPECT_FALSE(odo[1].valid);
+  EXPECT_TRUE(odo[0].speed_mps == 12.5 && odo[0].valid && !odo[1].valid);
   write(d.path() / "odo.csv", "t,speed_mps,valid\n0,12.5,2\n");
   EXPECT_THAT(read_error<OdometerSample>(d.path()), HasSubstr("odo.csv:2: valid must be 0 or 1"));
   write(d.path() / "odo.csv", "t,speed_mps,valid\n0,150,1\n");
