@@ -56,6 +56,12 @@ void run_import(const std::string& format, const ImportOptions& o, const Importe
     if (n.imu < 2) throw nav::DriveFormatError(fmt::format("the sources hold {} IMU samples: nothing to align or navigate with", n.imu));
     if (n.gnss == 0) throw nav::DriveFormatError("the sources hold no GNSS position: a drive needs its fixes (gnss.csv)");
     const double span_s = *n.last_imu_t - *n.first_imu_t;
+    // A logger's times are decimals of a large number of seconds: 100 Hz reads as 99.9999999 Hz.
+    drive.imu_rate_hz = std::round(1000.0 / *checked.imu_interval_s()) / 1000.0;
+    if (!(*drive.imu_rate_hz >= 1.0 && *drive.imu_rate_hz <= 100000.0))  // drive.json's bounds: a drive no command could read
+      throw nav::DriveFormatError(fmt::format("the IMU's median interval of {:g} s is a rate of {:g} Hz, outside 1 Hz .. 100 kHz: "
+                                              "not an IMU's times (seconds in another unit?)",
+                                              *checked.imu_interval_s(), *drive.imu_rate_hz));
     if (o.static_s) {
       drive.static_s = *o.static_s;
     } else if (const std::optional<double> found = checked.found_static_s(); found && *found >= 10.0) {
@@ -67,8 +73,6 @@ void run_import(const std::string& format, const ImportOptions& o, const Importe
     }
     if (!(drive.static_s < span_s))
       throw nav::DriveFormatError(fmt::format("--static-s {} s reaches past the IMU's {:.1f} s: nothing left to navigate", drive.static_s, span_s));
-    // A logger's times are decimals of a large number of seconds: 100 Hz reads as 99.9999999 Hz.
-    drive.imu_rate_hz = std::round(1000.0 / *checked.imu_interval_s()) / 1000.0;
     report["format"] = format;
     nlohmann::json sources = nlohmann::json::array();
     for (const auto& s : o.sources) sources.push_back(std::filesystem::absolute(s).string());

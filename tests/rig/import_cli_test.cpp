@@ -267,3 +267,21 @@ TEST_F(Import, MatlabFilesNamedByAMappingFileAreTheDriveTheyWereWrittenFrom) {
   EXPECT_THAT(cut.err, HasSubstr((src / "imu.mat").string() + ": dvel.y (accel_x): no such variable (the file holds IMU_second, dth; a file cut short"));
   EXPECT_EQ(slurp(out / "imu.csv"), before);  // the drive imported before is left as it was
 }
+
+// Times in another unit than seconds make a rate no IMU has: refused, rather than a drive.json that
+// every navigation command would refuse.
+TEST_F(Import, AnImuWhoseTimesAreNotSecondsIsRefused) {
+  const fs::path src = scratch_.path() / "us";
+  fs::create_directories(src);
+  std::ofstream imu(src / "IMU.txt"), gnss(src / "GNSS.txt");
+  imu.precision(12);
+  for (int k = 0; k < 200; ++k) imu << 100.0 + k * 1e-6 << " 0 0 0 0 0 -9.8e-6\n";  // microseconds read as seconds
+  gnss << "100 28.2 112.9 50 0.1 0.1 0.2\n";
+  imu.close();
+  gnss.close();
+  const Result r = run_ldvrig("-q import kf-gins " + (src / "IMU.txt").string() + " " + (src / "GNSS.txt").string() + " --out " +
+                                  (scratch_.path() / "out").string(), scratch_.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("outside 1 Hz .. 100 kHz: not an IMU's times"));
+  EXPECT_FALSE(fs::exists(scratch_.path() / "out"));
+}

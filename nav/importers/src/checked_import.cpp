@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,6 +13,13 @@ namespace ldvrig::nav {
 namespace {
 
 constexpr std::size_t kIntervalsForTheMedian = 1000;
+
+// A time as an error shows it: to the microsecond of a week's seconds, and no further.
+std::string time_text(double t) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.12g", t);
+  return text;
+}
 
 // The record written out and read back as its file's reader would: a value its format refuses
 // (a latitude beyond 90 deg, a negative sigma) is refused here.
@@ -27,8 +35,8 @@ void check_as_read(const Record& r) {
 
 void check_increasing(std::optional<double>& last, double t, const char* what) {
   if (last && !(t > *last))
-    throw std::invalid_argument(std::string(what) + " time goes backwards or repeats: t = " + std::to_string(t) + " after " +
-                                std::to_string(*last) + " (a clock jump)");
+    throw std::invalid_argument(std::string(what) + " time goes backwards or repeats: t = " + time_text(t) + " after " + time_text(*last) +
+                                " (a clock jump)");
   last = t;
 }
 
@@ -39,8 +47,8 @@ void CheckedImport::imu(const ImuSample& s) {
   if (counts_.last_imu_t) {
     const double dt = s.t - *counts_.last_imu_t;
     if (!(dt > 0.0))
-      throw std::invalid_argument("IMU time goes backwards or repeats: t = " + std::to_string(s.t) + " after " +
-                                  std::to_string(*counts_.last_imu_t) + " (a clock jump)");
+      throw std::invalid_argument("IMU time goes backwards or repeats: t = " + time_text(s.t) + " after " +
+                                  time_text(*counts_.last_imu_t) + " (a clock jump)");
     if (const std::string e = RecordFormat<ImuSample>::step_error(dt, s); !e.empty()) throw std::invalid_argument(e);
     if (first_intervals_.size() < kIntervalsForTheMedian) first_intervals_.push_back(dt);
   } else {

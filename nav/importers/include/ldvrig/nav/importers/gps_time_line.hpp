@@ -1,7 +1,7 @@
 #pragma once
-// One time line for every source of an import: GPS seconds of the week in which the first IMU
-// sample lies, counting on past the week's end (604800 s) instead of starting again at 0, so that
-// a drive over a week rollover keeps a time that increases.
+// One time line for every source of an import: GPS seconds of the week of the first stamp read
+// (the first IMU sample, where the IMU is read first), counting on past the week's end (604800 s)
+// instead of starting again at 0, so that a drive over a week rollover keeps a time that increases.
 #include <optional>
 
 namespace ldvrig::nav {
