@@ -26,6 +26,7 @@ add_executable(nav_tests
   nav/ldv_installation_test.cpp
   nav/ldv_model_test.cpp
   nav/lever_arms_test.cpp
+  nav/odometer_model_test.cpp
   nav/rotation_test.cpp
   nav/paper_route_test.cpp
   nav/read_ahead_test.cpp
