@@ -9,6 +9,8 @@
 #include <random>
 #include <sstream>
 
+#include "../nav/test_util.hpp"
+#include "ldvrig/nav/drive_files/csv_reader.hpp"
 #include "ldvrig/nav/importers/gps_time_line.hpp"
 #include "ldvrig/nav/importers/novatel_ascii.hpp"
 #include "ldvrig/nav/importers/recorder_frames.hpp"
@@ -64,6 +66,31 @@ TEST(NovatelAscii, TheImuTypesAreTheDocumentsTable) {
   }
   EXPECT_EQ(rows, novatel_imu_types().size());
   EXPECT_THROW(novatel_imu_type("31"), std::invalid_argument);  // ADIS16488: its counts are rates
+}
+
+// A header's week that is no week number (1e300: no int holds it) is an error naming the line.
+TEST(NovatelAscii, AHeadersWeekThatIsNoWeekNumberIsRefusedNamingTheLine) {
+  ldvrig::test::TempDir d;
+  const std::string text = "BESTPOSA,COM1,0,72.5,FINESTEERING,1e300,100.000,02000020,b1f6,16248;SOL_COMPUTED,NARROW_INT,28.2,112.9,"
+                           "67.0,-17.0,WGS84,0.1,0.1,0.02,\"131\",1.0,0.0,12,11,11,11,00,01,03,33";
+  char crc[16];
+  std::snprintf(crc, sizeof crc, "*%08x\n", novatel_crc32(text));
+  std::ofstream(d.path() / "log.ASC") << "#" << text << crc;
+  struct Null final : DriveSink {
+    void imu(const ImuSample&) override {}
+    void ldv(const LdvSample&) override {}
+    void gnss(const GnssFix&) override {}
+    void truth(const TruthSample&) override {}
+    void odometer(const OdometerSample&) override {}
+  } null;
+  GpsTimeLine line;
+  try {
+    import_novatel_ascii({d.path() / "log.ASC"}, {}, line, null);
+    ADD_FAILURE() << "imported";
+  } catch (const DriveFormatError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("log.ASC:1: BESTPOSA: GPS week"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("is not a week number"));
+  }
 }
 
 TEST(GpsTimeLine, OneTimeLineOverAWeekRolloverForSourcesWithAndWithoutTheWeek) {

@@ -44,17 +44,15 @@ void check_increasing(std::optional<double>& last, double t, const char* what) {
 
 void CheckedImport::imu(const ImuSample& s) {
   check_as_read(s);
-  if (counts_.last_imu_t) {
-    const double dt = s.t - *counts_.last_imu_t;
-    if (!(dt > 0.0))
-      throw std::invalid_argument("IMU time goes backwards or repeats: t = " + time_text(s.t) + " after " +
-                                  time_text(*counts_.last_imu_t) + " (a clock jump)");
+  const std::optional<double> before = counts_.last_imu_t;
+  check_increasing(counts_.last_imu_t, s.t, "IMU");
+  if (before) {
+    const double dt = s.t - *before;
     if (const std::string e = RecordFormat<ImuSample>::step_error(dt, s); !e.empty()) throw std::invalid_argument(e);
     if (first_intervals_.size() < kIntervalsForTheMedian) first_intervals_.push_back(dt);
   } else {
     counts_.first_imu_t = s.t;
   }
-  counts_.last_imu_t = s.t;
   ++counts_.imu;
   static_finder_.add(s);
   out_.imu(s);

@@ -53,7 +53,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // One log line taken apart: its name, the header's week and seconds, and the body's fields.
 struct LogLine {
   std::string name;
-  int week = 0;
+  double week = 0.0;  // as written: time_of() checks it is a week number before using it
   double seconds = 0.0;
   std::vector<std::string_view> body;
 };
@@ -117,7 +117,7 @@ class NovatelReader {
     // The long header: name, port, sequence, idle, time status, week, seconds, ...; the short: name, week, seconds.
     const std::size_t week_at = sync == '#' ? 5 : 1;
     if (header.size() < week_at + 2) src.fail(log.name + ": a header of " + std::to_string(header.size()) + " fields is too short");
-    log.week = static_cast<int>(src.number(header[week_at], log.name + " header's week"));
+    log.week = src.number(header[week_at], log.name + " header's week");
     log.seconds = src.number(header[week_at + 1], log.name + " header's seconds");
     log.body = body_fields(line.substr(semicolon + 1, star - semicolon - 1));
     return log;
