@@ -5,10 +5,9 @@
 #include <numbers>
 
 #include "ldvrig/nav/drive_files/drive_io.hpp"
-#include "ldvrig/nav/drive_files/read_ahead.hpp"
 #include "ldvrig/nav/inertial/ins_error_model.hpp"
 #include "ldvrig/nav/inertial/pure_ins.hpp"
-#include "ldvrig/nav/velocity_sensors/ldv_installation.hpp"
+#include "track_sensor.hpp"
 
 namespace ldvrig::nav {
 
@@ -16,9 +15,6 @@ namespace {
 
 using MatX = Eigen::MatrixXd;
 using VecX = Eigen::VectorXd;
-// Three rows over the states, without a heap allocation (the most states: 12 + 3 + 1 + 3 + 1 + 3 + 3 + 3).
-constexpr int kMaxStates = 29;
-using Rows3 = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor, 3, kMaxStates>;
 using namespace ins_state;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kStandardGravity = 9.80665;
@@ -29,22 +25,17 @@ constexpr double kRestartVelocityVar = 0.5 * 0.5;
 constexpr double kRestartParameterWidening = 10.0;  // the LDV parameters' sigma after a restart, times
 constexpr double kGapAngularAccel = 0.1;        // rad/s^2: how fast the rates may change unseen in an IMU gap
 constexpr double kGapJerk = 2.0;                // m/s^3: the same for the specific force
-constexpr double kSecondsPerHour = 3600.0;
 constexpr double kWhiteShare = 0.1;  // with Gauss-Markov DGPS noise: a white floor of this share of its sigma
 
-// Where each state lives in the state vector.
+// Where each state lives in the state vector: the INS's, the sensor's (track_sensor.hpp), then
+// the GNSS antenna's lever arm, the DGPS error and the track.
 struct Layout {
-  int phi_mz = kCount, dtheta = kCount + 1;
-  int scale = -1, lever_arm = -1, delay = -1, antenna = -1, gnss = -1;
-  int track = -1;  // the LDV track's position error, east, north, up (m)
-  int n = kCount + 3;
-  explicit Layout(const CalibrationOptions& o) {
-    if (o.estimate_scale) scale = n++;
-    if (o.estimate_lever_arm) {
-      lever_arm = n;
-      n += 3;
-    }
-    if (o.estimate_delay) delay = n++;
+  int sensor = kCount, sensor_states = 0;
+  int antenna = -1, gnss = -1;
+  int track = -1;  // the sensor track's position error, east, north, up (m)
+  int n = kCount;
+  Layout(const CalibrationOptions& o, int sensor_state_count) : sensor_states(sensor_state_count) {
+    n += sensor_states;
     if (o.estimate_antenna) {
       antenna = n;
       n += 3;
@@ -119,17 +110,13 @@ class LdvCalibrationFilter final : public Navigator {
  public:
   LdvCalibrationFilter(const std::filesystem::path& dir, const AlignmentResult& a, const DriveReferences& refs,
                        const CalibrationOptions& o, std::shared_ptr<CalibrationResult> result)
-      : o_(o), layout_(o), ins_(a.state, a.history), vertical_(DriveReferences{refs.gnss, {}}),
-        fixes_(refs.gnss), ldv_reader_(dir), result_(std::move(result)),
-        gyro_bias_(a.gyro_bias), accel_bias_(a.accel_bias), antenna_b_(o.gnss_antenna_b) {
       // The track starts at the end of the alignment: the samples before it are not its.
-    do has_ldv_ = ldv_reader_.next(next_ldv_);
-    while (has_ldv_ && next_ldv_.t < a.state.t - 1e-6);
-    assumed_.theta_d = o.theta_d;
-    if (o.fixed_ldv) assumed_ = *o.fixed_ldv;
-    assumed_.no_slip_point_b = o.no_slip_point_b;
+      : o_(o),
+        sensor_(o.sensor == VelocitySensor::odometer ? odometer_track_sensor(dir, o, a.state.t) : ldv_track_sensor(dir, o, a.state.t)),
+        layout_(o, sensor_->state_count()), ins_(a.state, a.history), vertical_(DriveReferences{refs.gnss, {}}),
+        fixes_(refs.gnss), result_(std::move(result)), gyro_bias_(a.gyro_bias), accel_bias_(a.accel_bias),
+        antenna_b_(o.gnss_antenna_b) {
     gnss_var_ = refs.gnss.front().sigma_enu.cwiseAbs2();
-    installed_ = InstalledLdv(assumed_);
     init_covariance(a);
     track_.anchor = a.state.pos;
     track_.h_step = Rows3::Zero(3, layout_.n);
@@ -156,7 +143,7 @@ class LdvCalibrationFilter final : public Navigator {
     if (cov_elapsed_ >= o_.covariance_interval_s - 1e-9) propagate_covariance();
 
     // Kinematic acceleration from the accelerometers (Coriolis, 1e-3 m/s^2, left out).
-    accumulate_ldv(s, dt, q_before, st.q_b_n * s.dv / dt + Vec3(0.0, 0.0, -ellipsoid_at(ins_.latitude_terms(), st.pos.h).gravity));
+    accumulate_samples(s, dt, q_before, st.q_b_n * s.dv / dt + Vec3(0.0, 0.0, -ellipsoid_at(ins_.latitude_terms(), st.pos.h).gravity));
     // A fix at the first epoch at or after the time it holds (its tag less the receiver's latency).
     while (next_fix_ < fixes_.size() && fixes_[next_fix_].t - o_.gnss_latency_s <= st.t + 1e-6) {
       GnssFix fix = fixes_[next_fix_++];
@@ -173,6 +160,11 @@ class LdvCalibrationFilter final : public Navigator {
   }
 
  private:
+  // The sensor's states' variances, a view into a covariance's diagonal.
+  Eigen::VectorBlock<Eigen::Diagonal<MatX>> sensor_diagonal(MatX& P) const {
+    return P.diagonal().segment(layout_.sensor, layout_.sensor_states);
+  }
+
   void init_covariance(const AlignmentResult& a) {
     P_ = MatX::Zero(layout_.n, layout_.n);
     // Attitude, velocity and bias errors with their correlations as the alignment left them.
@@ -182,14 +174,7 @@ class LdvCalibrationFilter final : public Navigator {
     for (int i = 0; i < 10; ++i)
       for (int j = 0; j < 10; ++j) P_(to[i], to[j]) = a.covariance(from[i], from[j]);
     P_(kPosition, kPosition) = P_(kPosition + 1, kPosition + 1) = 0.05 * 0.05;
-    // Known parameters have no variance: no update moves them.
-    const double known = o_.fixed_ldv ? 0.0 : 1.0;
-    P_(layout_.phi_mz, layout_.phi_mz) = known * std::pow(o_.prior_phi_mz_deg * kDeg, 2);
-    P_(layout_.dtheta, layout_.dtheta) = P_(layout_.dtheta + 1, layout_.dtheta + 1) = known * std::pow(o_.prior_dtheta_deg * kDeg, 2);
-    if (layout_.scale >= 0) P_(layout_.scale, layout_.scale) = o_.prior_scale * o_.prior_scale;
-    if (layout_.lever_arm >= 0)
-      P_.block(layout_.lever_arm, layout_.lever_arm, 3, 3).diagonal().setConstant(o_.prior_lever_arm_m * o_.prior_lever_arm_m);
-    if (layout_.delay >= 0) P_(layout_.delay, layout_.delay) = o_.prior_delay_s * o_.prior_delay_s;
+    sensor_diagonal(P_) = sensor_->prior_variance();
     if (layout_.antenna >= 0) {
       // The start was placed from the fixes with the assumed lever arm: its position's error is
       // C dl (east, north), the lever arm's error carried into it.
@@ -249,19 +234,8 @@ class LdvCalibrationFilter final : public Navigator {
       x = gains_[k] * (x + corrections_[k + 1]);
       P = residuals_[k] + gains_[k] * P * gains_[k].transpose();
     }
-    const LdvInstallation& first = assumed_at_update_.front();
-    LdvEstimate s;
-    s.ldv = first.errors;
-    s.ldv.phi_mz += x(layout_.phi_mz);
-    s.ldv.dtheta1 += x(layout_.dtheta);
-    s.ldv.dtheta2 += x(layout_.dtheta + 1);
-    if (layout_.scale >= 0) {
-      s.ldv.scale += x(layout_.scale);
-      s.sigma_scale = std::sqrt(P(layout_.scale, layout_.scale));
-    }
-    s.sigma_ldv = Vec3(std::sqrt(P(layout_.phi_mz, layout_.phi_mz)), std::sqrt(P(layout_.dtheta, layout_.dtheta)),
-                       std::sqrt(P(layout_.dtheta + 1, layout_.dtheta + 1)));
-    result_->smoothed = s;
+    const VecX values = assumed_at_update_.front() + x.segment(layout_.sensor, layout_.sensor_states);
+    sensor_->publish(values, sensor_diagonal(P).cwiseSqrt(), true, *result_);
   }
 
   // Before an accepted update: the backward gain from the previous update to this one.
@@ -318,15 +292,9 @@ class LdvCalibrationFilter final : public Navigator {
     cov_elapsed_ = 0.0;
   }
 
-  // The LDV parameters' random walk (known ones stay known).
-  void add_parameter_drift(double dt) {
-    if (o_.fixed_ldv) return;
-    const double angle = o_.ldv_angle_rw_deg_rth * kDeg, angle_var = angle * angle * dt / kSecondsPerHour;
-    P_(layout_.phi_mz, layout_.phi_mz) += angle_var;
-    P_(layout_.dtheta, layout_.dtheta) += angle_var;
-    P_(layout_.dtheta + 1, layout_.dtheta + 1) += angle_var;
-    if (layout_.scale >= 0) P_(layout_.scale, layout_.scale) += o_.ldv_scale_rw_rth * o_.ldv_scale_rw_rth * dt / kSecondsPerHour;
-  }
+  // The sensor's parameters' random walk (known ones stay known).
+  void add_parameter_drift(double dt) { sensor_diagonal(P_) += sensor_->drift_per_s() * dt; }
+
 
   // An IMU gap: what the bridge's interpolated increments may have missed (see the header).
   void imu_gap(const ImuGap& gap) override {
@@ -341,41 +309,23 @@ class LdvCalibrationFilter final : public Navigator {
     if (gap.long_gap) track_.longest_hold = std::max(track_.longest_hold, gap.length_s);
   }
 
-  // The probes' white noise integrated into the track (through the model's inverse, forward and
-  // vertical in m), and what the linear model misses, as a velocity white noise.
-  Mat3 track_noise(double dt) const {
-    const double sample_dt = 1.0 / o_.ldv_rate_hz;
-    const double forward = std::sqrt(0.5) / std::cos(assumed_.theta_d), up = std::sqrt(0.5) / std::sin(assumed_.theta_d);
-    const Vec3 probe_var_m = Vec3(0.0, forward * forward, up * up) * (o_.ldv_noise_mps * o_.ldv_noise_mps * sample_dt * dt);
-    const Mat3 C = ins_.state().q_b_n.toRotationMatrix();
-    return C * probe_var_m.asDiagonal() * C.transpose() + Mat3::Identity() * (o_.ldv_model_mps_rthz * o_.ldv_model_mps_rthz * dt);
-  }
+  Mat3 track_noise(double dt) const { return sensor_->track_noise(ins_.state().q_b_n.toRotationMatrix(), dt); }
 
-  // The LDV samples up to this epoch into the track, each rotated with the attitude at its own
-  // time (interpolated over the epoch from q_before).
-  void accumulate_ldv(const ImuSample& s, double dt, const Quat& q_before, const Vec3& accel_n) {
-    const Vec3 rate_b = has_ldv_ && next_ldv_.t <= s.t + 1e-6
-                            ? rate_over_ground_b(s, dt, q_before, frame_rates(ins_.state().pos, ins_.latitude_terms(), ins_.state().v_n))
-                            : Vec3::Zero();
-    while (has_ldv_ && next_ldv_.t <= s.t + 1e-6) {
-      const LdvSample x = next_ldv_;
-      has_ldv_ = ldv_reader_.next(next_ldv_);
-      if (!x.valid) {
-        track_.hold(x.t);
+  // The sensor's samples up to this epoch into the track, each rotated with the attitude at its
+  // own time (interpolated over the epoch from q_before).
+  void accumulate_samples(const ImuSample& s, double dt, const Quat& q_before, const Vec3& accel_n) {
+    std::optional<Vec3> rate_b;  // computed once, for an epoch with samples
+    while (const std::optional<TrackSample> x = sensor_->next_until(s.t)) {
+      if (!x->valid) {
+        track_.hold(x->t);
         continue;
       }
-      const double w = std::clamp(1.0 - (s.t - x.t) / dt, 0.0, 1.0);
+      if (!rate_b) rate_b = rate_over_ground_b(s, dt, q_before, frame_rates(ins_.state().pos, ins_.latitude_terms(), ins_.state().v_n));
+      const double w = std::clamp(1.0 - (s.t - x->t) / dt, 0.0, 1.0);
       const Mat3 C = w == 1.0 ? ins_.state().q_b_n.toRotationMatrix() : q_before.slerp(w, ins_.state().q_b_n).toRotationMatrix();
-      const LdvVelocity lv = installed_.velocity_with_jacobian({x.v1, x.v2}, C, rate_b, accel_n);
-      const LdvVelocityJacobian& j = lv.jacobian;
       Rows3 h = Rows3::Zero(3, layout_.n);
-      h.block<3, 3>(0, kAttitude) = j.attitude;
-      h.col(layout_.phi_mz) = j.phi_mz;
-      h.block<3, 2>(0, layout_.dtheta) = j.dtheta;
-      if (layout_.scale >= 0) h.col(layout_.scale) = j.scale;
-      if (layout_.lever_arm >= 0) h.block<3, 3>(0, layout_.lever_arm) = j.lever_arm;
-      if (layout_.delay >= 0) h.col(layout_.delay) = j.delay;
-      track_.add(x.t, lv.v_n, h);
+      const Vec3 v_n = sensor_->velocity(C, *rate_b, accel_n, h, layout_.sensor);
+      track_.add(x->t, v_n, h);
     }
   }
 
@@ -537,7 +487,7 @@ class LdvCalibrationFilter final : public Navigator {
     apply(x);
     if (o_.smoother) {
       corrections_.push_back(x);
-      assumed_at_update_.push_back(assumed_);
+      assumed_at_update_.push_back(sensor_->values());
       last_posterior_ = P_;
       transition_since_update_.setIdentity();
     }
@@ -559,15 +509,9 @@ class LdvCalibrationFilter final : public Navigator {
     ins_.set_state(st);
     gyro_bias_ += x.segment<3>(kGyroBias);
     accel_bias_.head<2>() += x.segment<2>(kAccelBias);
-    assumed_.errors.phi_mz += x(layout_.phi_mz);
-    assumed_.errors.dtheta1 += x(layout_.dtheta);
-    assumed_.errors.dtheta2 += x(layout_.dtheta + 1);
-    if (layout_.scale >= 0) assumed_.errors.scale += x(layout_.scale);
-    if (layout_.lever_arm >= 0) assumed_.lever_arm_b += x.segment<3>(layout_.lever_arm);
-    if (layout_.delay >= 0) assumed_.delay_s += x(layout_.delay);
+    sensor_->correct(x.segment(layout_.sensor, layout_.sensor_states));
     if (layout_.antenna >= 0) antenna_b_ += x.segment<3>(layout_.antenna);
     if (layout_.gnss >= 0) gnss_error_ += x.segment<3>(layout_.gnss);
-    installed_ = InstalledLdv(assumed_);
     track_.moved -= x.segment<3>(layout_.track);
   }
 
@@ -585,27 +529,21 @@ class LdvCalibrationFilter final : public Navigator {
 
   double sigma(int i) const { return i >= 0 ? std::sqrt(P_(i, i)) : 0.0; }
 
+  VecX sensor_sigma() const { return P_.diagonal().segment(layout_.sensor, layout_.sensor_states).cwiseSqrt(); }
+
   void record(CalibrationEpoch& e) {
-    e.ldv = assumed_.errors;
-    e.sigma_ldv = Vec3(sigma(layout_.phi_mz), sigma(layout_.dtheta), sigma(layout_.dtheta + 1));
+    sensor_->record(sensor_sigma(), e);
     result_->series.push_back(e);
     publish();
   }
 
   void publish() {
     CalibrationResult& r = *result_;
-    r.ldv = assumed_.errors;
-    r.sigma_ldv = Vec3(sigma(layout_.phi_mz), sigma(layout_.dtheta), sigma(layout_.dtheta + 1));
-    r.sigma_scale = sigma(layout_.scale);
-    r.lever_arm_b = assumed_.lever_arm_b;
-    if (layout_.lever_arm >= 0)
-      r.sigma_lever_arm = Vec3(sigma(layout_.lever_arm), sigma(layout_.lever_arm + 1), sigma(layout_.lever_arm + 2));
+    sensor_->publish(sensor_->values(), sensor_sigma(), false, r);
     r.gnss_antenna_b = antenna_b_;
     r.gnss_error = gnss_error_;
     if (layout_.antenna >= 0)
       r.sigma_gnss_antenna = Vec3(sigma(layout_.antenna), sigma(layout_.antenna + 1), sigma(layout_.antenna + 2));
-    r.delay_s = assumed_.delay_s;
-    r.sigma_delay_s = sigma(layout_.delay);
     r.gyro_bias = gyro_bias_;
     r.accel_bias = accel_bias_;
     r.sigma_gyro_bias = Vec3(sigma(kGyroBias), sigma(kGyroBias + 1), sigma(kGyroBias + 2));
@@ -613,14 +551,12 @@ class LdvCalibrationFilter final : public Navigator {
   }
 
   CalibrationOptions o_;
+  std::unique_ptr<TrackSensor> sensor_;
   Layout layout_;
   Strapdown ins_;
   VerticalReference vertical_;
   const std::vector<GnssFix>& fixes_;
   std::size_t next_fix_ = 0;
-  ReadAhead<LdvSample> ldv_reader_;
-  LdvSample next_ldv_;
-  bool has_ldv_ = false;
   std::shared_ptr<CalibrationResult> result_;
 
   Vec3 gyro_bias_, accel_bias_;
@@ -631,8 +567,6 @@ class LdvCalibrationFilter final : public Navigator {
   std::optional<std::pair<double, Eigen::Vector2d>> last_innovation_;
   double innovation_products_ = 0.0, innovation_squares_ = 0.0;
   MatX scratch_;  // propagate_covariance's Phi P, kept to spare an allocation every 0.1 s
-  LdvInstallation assumed_;
-  InstalledLdv installed_{assumed_};  // assumed_'s constant terms, made anew when an update moves it
   NavState output_;  // with report_track: the INS state at the track's position
   MatX P_;
   VecX prior_;  // P's diagonal at the start: what a restart reopens to
@@ -641,7 +575,7 @@ class LdvCalibrationFilter final : public Navigator {
 
   // The smoother's store, one entry per accepted update (gains_ and residuals_ one fewer).
   std::vector<VecX> corrections_;
-  std::vector<LdvInstallation> assumed_at_update_;
+  std::vector<VecX> assumed_at_update_;  // the sensor's values()
   std::vector<MatX> gains_, residuals_;
   MatX last_posterior_;
   MatX transition_since_update_;

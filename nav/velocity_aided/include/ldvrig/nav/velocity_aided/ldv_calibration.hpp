@@ -58,10 +58,17 @@
 #include "ldvrig/nav/inertial/navigation_run.hpp"
 #include "ldvrig/nav/velocity_sensors/ldv_installation.hpp"
 #include "ldvrig/nav/velocity_sensors/ldv_model.hpp"
+#include "ldvrig/nav/velocity_sensors/odometer_model.hpp"
 
 namespace ldvrig::nav {
 
+// The velocity sensor whose track the filter keeps: the LDV (ldv.csv) or a wheel-speed sensor
+// (odo.csv, odometer_model.hpp), whose states are its scale factor and its pitch and heading
+// misalignments in place of the LDV's.
+enum class VelocitySensor { ldv, odometer };
+
 struct CalibrationOptions {
+  VelocitySensor sensor = VelocitySensor::ldv;
   bool smoother = false;              // backward Rauch-Tung-Striebel pass over the stored updates
   bool estimate_scale = false;
   bool estimate_lever_arm = false;
@@ -103,6 +110,15 @@ struct CalibrationOptions {
   double theta_d = kDesignInclinationRad;
   // Navigation with known parameters (a calib.json): the filter starts from them and holds them.
   std::optional<LdvInstallation> fixed_ldv;
+  // The odometer: its speed's white noise per sample at its rate (the drive's rates_hz.odometer),
+  // what its model misses (slip under acceleration, the bumps), its parameters' priors and drift,
+  // and known parameters (a calib.json) for navigation.
+  double odometer_noise_mps = 0.02;
+  double odometer_rate_hz = 10.0;
+  double odometer_model_mps_rthz = 0.01;
+  double prior_odometer_scale = 0.05, prior_odometer_angle_deg = 3.0;
+  double odometer_angle_rw_deg_rth = 1e-5, odometer_scale_rw_rth = 1e-6;
+  std::optional<OdometerInstallation> fixed_odometer;
   // The navigator's position is the LDV track's (dead reckoning with the INS's attitude, reset to
   // the filter's best estimate at every update): what carries the solution through an outage.
   bool report_track = false;
@@ -110,11 +126,18 @@ struct CalibrationOptions {
   bool bridge_outages = false;
 };
 
+// The odometer's parameters and their 1-sigma (scale, pitch rad, heading rad).
+struct OdometerEstimate {
+  OdometerErrors errors;
+  Vec3 sigma = Vec3::Zero();
+};
+
 // The calibration's state at one update: the series of the paper's Fig. 8.
 struct CalibrationEpoch {
   double t = 0.0;
   LdvErrors ldv;
   Vec3 sigma_ldv = Vec3::Zero();  // rad: phi_mz, dtheta1, dtheta2
+  std::optional<OdometerEstimate> odometer;  // with the odometer as the sensor, in place of the LDV's
   double nis = 0.0;
   int rows = 0;
   bool accepted = true;
@@ -128,6 +151,8 @@ struct LdvEstimate {
 };
 
 struct CalibrationResult {
+  // With the odometer as the sensor: its parameters (forward, and smoothed); the LDV's stay zero.
+  std::optional<OdometerEstimate> odometer, odometer_smoothed;
   LdvErrors ldv;                   // phi_mz, dtheta1, dtheta2 (rad), scale: the forward filter's
   Vec3 sigma_ldv = Vec3::Zero();   // rad
   std::optional<LdvEstimate> smoothed;  // with the smoother: at the first update, from the whole drive
