@@ -28,6 +28,7 @@ struct Overrides {
   std::optional<double> phi_mz_deg, dtheta1_deg, dtheta2_deg, ldv_scale, ldv_noise, ldv_dropout, ldv_rate;
   std::optional<std::vector<double>> lever_arm, gnss_antenna, no_slip_point;
   std::optional<double> ldv_delay;
+  std::optional<double> odometer_scale, odometer_slip, odometer_noise, odometer_quantum, odometer_rate;
   std::optional<double> gyro_bias, accel_bias, arw, vrw;
   std::optional<double> gnss_sigma_h, gnss_sigma_u, gnss_rate, outlier_fraction, outlier_m, gnss_time_offset, gnss_latency,
       gnss_correlation;
@@ -61,6 +62,11 @@ nav::ScenarioConfig config_from(const Overrides& o) {
   set_if(o.ldv_dropout, c.ldv.dropout_fraction);
   set_if(o.ldv_rate, c.ldv.rate_hz);
   set_if(o.ldv_delay, c.ldv.delay_s);
+  set_if(o.odometer_scale, c.odometer.scale);
+  set_if(o.odometer_slip, c.odometer.slip_per_mps2);
+  set_if(o.odometer_noise, c.odometer.noise_mps);
+  set_if(o.odometer_quantum, c.odometer.quantum_mps);
+  set_if(o.odometer_rate, c.odometer.rate_hz);
   const auto vec = [](const std::vector<double>& v) { return nav::Vec3(v[0], v[1], v[2]); };
   if (o.lever_arm) c.ldv.lever_arm_b = vec(*o.lever_arm);
   if (o.gnss_antenna) c.gnss.antenna_b = vec(*o.gnss_antenna);
@@ -150,6 +156,13 @@ void add_sim_drive_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--ldv-lever-arm-m", o->lever_arm, "LDV position relative to the IMU in b: X,Y,Z")->group(g)->expected(3)->delimiter(',')->check(kLeverArmComponent);
   cmd->add_option("--ldv-delay-s", o->ldv_delay, "Output delay: each sample reports the velocity of this long ago")->group(g)->check(kFiniteNonNegative);
   cmd->add_option("--ldv-rate-hz", o->ldv_rate, "LDV output rate (divides the IMU rate, or is a multiple of it)")->group(g)->check(kFinitePositive);
+  g = "Odometer truth (its misalignments are the IMU's on the body: phi_mz and the body's pitch over the road)";
+  cmd->add_option("--odometer-scale", o->odometer_scale, "Scale error (default 0.02 = +2 %)")->group(g)->check(finite_in(-0.09, 0.09));
+  cmd->add_option("--odometer-slip-per-mps2", o->odometer_slip, "Wheel slip: share of the speed per m/s^2 of acceleration (default 0.002)")
+      ->group(g)->check(finite_in(0.0, 0.05));
+  cmd->add_option("--odometer-noise-mps", o->odometer_noise, "White noise per sample (default 0.02)")->group(g)->check(kFiniteNonNegative);
+  cmd->add_option("--odometer-quantum-mps", o->odometer_quantum, "Resolution of the speed (default 0.01; 0: none)")->group(g)->check(kFiniteNonNegative);
+  cmd->add_option("--odometer-rate-hz", o->odometer_rate, "Odometer output rate (divides the IMU rate; default 10)")->group(g)->check(kFinitePositive);
   g = "IMU";
   cmd->add_option("--imu-hz", o->imu_hz, "IMU rate (default 100)")->group(g)->check(kFinitePositive);
   cmd->add_option("--imu-substep-hz", o->imu_substep_hz, "The rate of the sub-steps that integrate the IMU's increments from the continuous motion (default 1000)")

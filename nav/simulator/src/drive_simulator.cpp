@@ -42,12 +42,15 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
   ImuErrorModel imu_errors(c.imu, stream_seed(c.seed, 1));
   LdvSimulator ldv(c.ldv, stream_seed(c.seed, 2));
   GnssSimulator gnss(c.gnss, stream_seed(c.seed, 3));
+  OdometerSimulator odometer(c.odometer, stream_seed(c.seed, 4));
 
   // An LDV at the IMU's rate or below it (its rate divides the IMU's), or faster (a multiple of it).
   const long ldv_per_epoch = c.ldv.rate_hz > c.imu_hz ? decimation(c.ldv.rate_hz, c.imu_hz, "the LDV and IMU rates") : 1;
   const long every_ldv = ldv_per_epoch > 1 ? 1 : decimation(c.imu_hz, c.ldv.rate_hz, "the IMU and LDV rates");
   const long every_gnss = decimation(c.imu_hz, c.gnss.rate_hz, "the IMU and DGPS rates");
   const long every_truth = decimation(c.imu_hz, c.truth_hz, "the IMU and truth rates");
+  const long every_odometer = decimation(c.imu_hz, c.odometer.rate_hz, "the IMU and odometer rates");
+  double pitch_sum = 0.0, driven_s = 0.0;
   const long epochs = std::lround(sr.route.duration() * c.imu_hz);
   if (c.gnss.time_offset_s < 0.0 || c.gnss.time_offset_s * c.imu_hz >= 1.0)
     throw std::invalid_argument("the DGPS time offset must lie within one IMU interval");
@@ -87,6 +90,16 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
       sink.ldv(ldv.sample(t_sample, seen.C_m_n.transpose() * VehicleMotion::velocity_of(seen, c.ldv.lever_arm_b)));
       ++summary.ldv_samples;
     }
+    if (k % every_odometer == 0) {
+      const RoutePoint r = sr.route.at(t);
+      sink.odometer(odometer.sample(t, r.speed, r.accel));
+      ++summary.odometer_samples;
+      if (r.speed > 0.0) {
+        // The road's direction in b is Rz(phi_mz) Rx(-body pitch over the road) y (vehicle_motion.hpp).
+        pitch_sum -= roughness.pitch(t, r.speed, r.accel, r.jerk).angle;
+        driven_s += 1.0;
+      }
+    }
     if (k % every_gnss == 0 && !gnss.in_outage(t)) {
       // Tagged at its own epoch, of the position a latency before it (trapezoidal from this epoch).
       const double tag = t + c.gnss.time_offset_s, held = tag - c.gnss.latency_s;
@@ -102,6 +115,7 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
     }
     if (progress && k % progress_every == 0) progress(static_cast<double>(k) / static_cast<double>(epochs));
   }
+  if (driven_s > 0.0) summary.odometer_pitch_rad = pitch_sum / driven_s;
   if (progress) progress(1.0);
   return summary;
 }

@@ -116,6 +116,7 @@ void make_error_free(ScenarioConfig& c) {
   c.ldv.truth = {};
   c.ldv.noise_mps = 0.0;
   c.ldv.dropout_fraction = 0.0;
+  c.odometer.scale = c.odometer.slip_per_mps2 = c.odometer.noise_mps = c.odometer.quantum_mps = 0.0;
   c.gnss.sigma_horizontal_m = 0.0;
   c.gnss.sigma_up_m = 0.0;
   c.gnss.outlier_fraction = 0.0;

@@ -53,6 +53,15 @@ LdvSample LdvSimulator::sample(double t, const Vec3& velocity_m) {
   return s;
 }
 
+OdometerSimulator::OdometerSimulator(const OdometerSimSpec& spec, std::uint64_t seed) : spec_(spec), rng_(seed) {}
+
+OdometerSample OdometerSimulator::sample(double t, double road_speed_mps, double accel_mps2) {
+  const double slipping = road_speed_mps * (1.0 + spec_.slip_per_mps2 * accel_mps2);
+  double speed = (1.0 + spec_.scale) * slipping + spec_.noise_mps * unit_(rng_);
+  if (spec_.quantum_mps > 0.0) speed = spec_.quantum_mps * std::round(speed / spec_.quantum_mps);
+  return {t, std::max(speed, 0.0), true};  // a wheel-speed sensor reports no negative speed
+}
+
 GnssSimulator::GnssSimulator(const GnssSpec& spec, std::uint64_t seed) : spec_(spec), rng_(seed) {}
 
 bool GnssSimulator::in_outage(double t) const {

@@ -37,8 +37,10 @@ class OdometerTrackSensor final : public TrackSensor {
 
   VecX drift_per_s() const override {
     if (o_.fixed_odometer) return VecX::Zero(kStates);
-    const double angle = std::pow(o_.odometer_angle_rw_deg_rth * kDeg, 2) / kSecondsPerHour;
-    return (VecX(kStates) << o_.odometer_scale_rw_rth * o_.odometer_scale_rw_rth / kSecondsPerHour, angle, angle).finished();
+    const auto per_s = [](double per_rth) { return per_rth * per_rth / kSecondsPerHour; };
+    return (VecX(kStates) << per_s(o_.odometer_scale_rw_rth), per_s(o_.odometer_pitch_rw_deg_rth * kDeg),
+            per_s(o_.odometer_heading_rw_deg_rth * kDeg))
+        .finished();
   }
 
   std::optional<TrackSample> next_until(double t) override {
@@ -58,12 +60,14 @@ class OdometerTrackSensor final : public TrackSensor {
   }
 
   // The speed's white noise integrated along the vehicle's forward axis, and what the model
-  // misses (slip under acceleration and in turns, the road's bumps) as a velocity white noise.
+  // misses as a velocity white noise, across the ground and up (ldv_calibration.hpp).
   Mat3 track_noise(const Mat3& C, double dt) const override {
     const Vec3 forward_n = C * installed_.velocity_b(1.0 + assumed_.errors.scale, Vec3::Zero());
     const double speed_var = o_.odometer_noise_mps * o_.odometer_noise_mps / o_.odometer_rate_hz * dt;
-    return forward_n * forward_n.transpose() * speed_var +
-           Mat3::Identity() * (o_.odometer_model_mps_rthz * o_.odometer_model_mps_rthz * dt);
+    const double across = o_.odometer_model_mps_rthz * o_.odometer_model_mps_rthz, up = o_.odometer_vertical_mps_rthz * o_.odometer_vertical_mps_rthz;
+    Mat3 q = forward_n * forward_n.transpose() * speed_var;
+    q.diagonal() += Vec3(across, across, up) * dt;
+    return q;
   }
 
   VecX values() const override {

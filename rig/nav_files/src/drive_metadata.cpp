@@ -57,10 +57,12 @@ const std::vector<std::string> kDriveJsonKeys{
     "format", "format_version", "generator.*", "static_s",
     "imu.gyro_bias_deg_h", "imu.accel_bias_ug", "imu.arw_deg_rth", "imu.vrw_ug_rthz", "imu.gyro_bias_instability_deg_h",
     "imu.accel_bias_instability_ug", "imu.bias_correlation_s",
-    "rates_hz.imu", "rates_hz.ldv", "rates_hz.gnss", "rates_hz.truth",
+    "rates_hz.imu", "rates_hz.ldv", "rates_hz.gnss", "rates_hz.truth", "rates_hz.odometer",
     "ldv.serial", "ldv.theta_d_deg", "ldv.wavelength_m", "ldv.convention",
     "truth.ldv.phi_mz_deg", "truth.ldv.dtheta1_deg", "truth.ldv.dtheta2_deg", "truth.ldv.scale", "truth.ldv.lever_arm_m",
     "truth.ldv.delay_s", "truth.ldv.noise_mps", "truth.ldv.dropout_fraction",
+    "truth.odometer.scale", "truth.odometer.pitch_misalignment_deg", "truth.odometer.heading_misalignment_deg",
+    "truth.odometer.slip_per_mps2", "truth.odometer.noise_mps", "truth.odometer.quantum_mps",
     "truth.imu.gyro_bias_deg_h", "truth.imu.accel_bias_ug", "truth.imu.arw_deg_rth", "truth.imu.vrw_ug_rthz",
     "truth.gnss.sigma_horizontal_m", "truth.gnss.sigma_up_m", "truth.gnss.outages", "truth.gnss.outlier_fraction",
     "truth.gnss.outlier_m", "truth.gnss.time_offset_s", "truth.gnss.latency_s",
@@ -78,6 +80,9 @@ const std::vector<std::string> kCalibJsonKeys{
     "format", "format_version", "phi_mz_deg", "dtheta1_deg", "dtheta2_deg", "scale", "lever_arm_m", "delay_s",
     "sigma_phi_mz_deg", "sigma_dtheta1_deg", "sigma_dtheta2_deg", "sigma_scale", "sigma_lever_arm_m", "sigma_delay_s",
     "gnss_antenna_m", "sigma_gnss_antenna_m",
+    // an odometer's calibration (sensor: odometer) in place of the LDV's angles
+    "sensor", "odometer.scale", "odometer.pitch_misalignment_deg", "odometer.heading_misalignment_deg",
+    "odometer.sigma_scale", "odometer.sigma_pitch_misalignment_deg", "odometer.sigma_heading_misalignment_deg",
     // calibrate
     "estimator", "forward_filter.*", "gyro_bias_deg_h", "sigma_gyro_bias_deg_h", "accel_bias_ug", "sigma_accel_bias_ug",
     "updates", "rejected_fixes", "ldv_rows_skipped", "ldv_rows_rejected", "restarts", "outage_restarts", "maneuvers.*",
@@ -126,6 +131,10 @@ nlohmann::json calibration_json(const nav::LdvErrors& e) {
           {"scale", e.scale}};
 }
 
+nlohmann::json odometer_calibration_json(const nav::OdometerErrors& e) {
+  return {{"scale", e.scale}, {"pitch_misalignment_deg", e.pitch / kDeg}, {"heading_misalignment_deg", e.heading / kDeg}};
+}
+
 nlohmann::json imu_spec_json(const nav::ImuSpec& imu) {
   return {{"gyro_bias_deg_h", imu.gyro_bias_deg_h}, {"accel_bias_ug", imu.accel_bias_ug}, {"arw_deg_rth", imu.arw_deg_rth},
           {"vrw_ug_rthz", imu.vrw_ug_rthz}, {"gyro_bias_instability_deg_h", imu.gyro_bias_instability_deg_h},
@@ -162,11 +171,15 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
       {"imu", imu_spec_json(c.imu)},
       {"gnss", {{"antenna_m", vec3_json(c.gnss.antenna_b)}}},
       {"vehicle", {{"no_slip_point_m", vec3_json(c.no_slip_point_b)}}},
-      {"rates_hz", {{"imu", c.imu_hz}, {"ldv", c.ldv.rate_hz}, {"gnss", c.gnss.rate_hz}, {"truth", c.truth_hz}}},
+      {"rates_hz",
+       {{"imu", c.imu_hz}, {"ldv", c.ldv.rate_hz}, {"gnss", c.gnss.rate_hz}, {"truth", c.truth_hz}, {"odometer", c.odometer.rate_hz}}},
       {"ldv", {{"theta_d_deg", c.ldv.theta_d / kDeg}, {"wavelength_m", nav::kWavelengthM},
                {"convention", "dtheta_i = theta_i - theta_d; C_m_b = Rz(phi_mz) (see docs/conventions.md)"}}},
       {"truth",
        {{"ldv", truth_ldv},
+        {"odometer", {{"scale", c.odometer.scale}, {"pitch_misalignment_deg", s.odometer_pitch_rad / kDeg},
+                      {"heading_misalignment_deg", c.ldv.truth.phi_mz / kDeg}, {"slip_per_mps2", c.odometer.slip_per_mps2},
+                      {"noise_mps", c.odometer.noise_mps}, {"quantum_mps", c.odometer.quantum_mps}}},
         {"imu", {{"gyro_bias_deg_h", vec3_json(s.imu_errors.gyro_bias, 3600.0 / kDeg)},
                  {"accel_bias_ug", vec3_json(s.imu_errors.accel_bias, 1.0 / kUg)},
                  {"arw_deg_rth", c.imu.arw_deg_rth},
@@ -241,6 +254,7 @@ DriveInfo read_drive_info(const std::filesystem::path& dir) {
   if (has_key(j, "vehicle.no_slip_point_m", file))
     info.no_slip_point_b = vector3_in(j, "vehicle.no_slip_point_m", kMaxLeverArmM, file, "m", in_b);
   info.ldv_rate_hz = number_in(j, "rates_hz.ldv", info.ldv_rate_hz, 1.0, 100000.0, file, " Hz");
+  info.odometer_rate_hz = number_in(j, "rates_hz.odometer", info.odometer_rate_hz, 1.0, 100000.0, file, " Hz");
   if (has_key(j, "imu", file)) info.imu = imu_spec_in(j, file);
   if (has_key(j, "truth.ldv", file)) {
     nav::LdvErrors e;
@@ -249,6 +263,13 @@ DriveInfo read_drive_info(const std::filesystem::path& dir) {
     e.dtheta2 = number_in(j, "truth.ldv.dtheta2_deg", std::nullopt, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, file, " deg") * kDeg;
     e.scale = number_in(j, "truth.ldv.scale", 0.0, -kMaxScaleError, kMaxScaleError, file);
     info.truth_ldv = e;
+  }
+  if (has_key(j, "truth.odometer", file)) {
+    nav::OdometerErrors e;
+    e.scale = number_in(j, "truth.odometer.scale", std::nullopt, -kMaxScaleError, kMaxScaleError, file);
+    e.pitch = number_in(j, "truth.odometer.pitch_misalignment_deg", std::nullopt, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, file, " deg") * kDeg;
+    e.heading = number_in(j, "truth.odometer.heading_misalignment_deg", std::nullopt, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, file, " deg") * kDeg;
+    info.truth_odometer = e;
   }
   return info;
 }
@@ -261,7 +282,33 @@ std::optional<std::string> CalibrationFile::dut_serial() const {
   return nonempty_text(json_, "provenance.dut_serial", path_);
 }
 
+nav::VelocitySensor CalibrationFile::sensor() const {
+  if (!has_key(json_, "sensor", path_)) return nav::VelocitySensor::ldv;
+  const std::string name = require_text(json_, "sensor", path_);
+  if (const auto s = nav::sensor_named(name)) return *s;
+  throw InputError(fmt::format("{}: key 'sensor' is \"{}\": a calibration is of the \"ldv\" or of the \"odometer\"",
+                               path_.string(), name));
+}
+
+void CalibrationFile::require_sensor(nav::VelocitySensor wanted) const {
+  if (const nav::VelocitySensor s = sensor(); s != wanted)
+    throw InputError(fmt::format("{}: the calibration of the {} (key 'sensor'), not of the {}: give the {}'s calib.json",
+                                 path_.string(), nav::sensor_name(s), nav::sensor_name(wanted), nav::sensor_name(wanted)));
+}
+
+nav::OdometerInstallation CalibrationFile::odometer(const nav::Vec3& no_slip_point_b) const {
+  require_sensor(nav::VelocitySensor::odometer);
+  nav::OdometerInstallation o;
+  o.no_slip_point_b = no_slip_point_b;
+  o.errors.scale = number_in(json_, "odometer.scale", std::nullopt, -kMaxScaleError, kMaxScaleError, path_);
+  o.errors.pitch = number_in(json_, "odometer.pitch_misalignment_deg", std::nullopt, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, path_, " deg") * kDeg;
+  o.errors.heading =
+      number_in(json_, "odometer.heading_misalignment_deg", std::nullopt, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, path_, " deg") * kDeg;
+  return o;
+}
+
 nav::LdvInstallation CalibrationFile::ldv(double theta_d) const {
+  require_sensor(nav::VelocitySensor::ldv);
   const nlohmann::json& j = json_;
   const std::filesystem::path& path = path_;
   nav::LdvInstallation ldv;

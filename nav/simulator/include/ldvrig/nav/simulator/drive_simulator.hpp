@@ -14,7 +14,10 @@ struct SimulationSummary {
   double distance_m = 0.0;
   double max_displacement_m = 0.0;  // farthest horizontal distance from the start
   ImuErrors imu_errors;  // as drawn
-  std::size_t imu_samples = 0, ldv_samples = 0, gnss_fixes = 0, truth_samples = 0;
+  // The odometer's pitch misalignment: the body's pitch below the road, averaged over the time
+  // driven (the roughness's, the squat's and the load's; the heading's is the LDV's phi_mz).
+  double odometer_pitch_rad = 0.0;
+  std::size_t imu_samples = 0, ldv_samples = 0, gnss_fixes = 0, truth_samples = 0, odometer_samples = 0;
 };
 
 // progress(fraction) is called about a hundred times over the run.

@@ -24,6 +24,7 @@ struct ScenarioConfig {
   double truth_hz = 10.0;
   ImuSpec imu;
   LdvSimSpec ldv;
+  OdometerSimSpec odometer;
   GnssSpec gnss;
   RoughnessSpec roughness;
   double load_change_deg = 0.3;   // body pitch step when the load changes at the far end

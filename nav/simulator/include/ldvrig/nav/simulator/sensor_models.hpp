@@ -1,6 +1,6 @@
 #pragma once
 // What the simulated sensors add to the truth: IMU biases and random walks, LDV errors, noise
-// and dropouts, DGPS noise, outages and outliers. Specs are in the units of data sheets; each
+// and dropouts, an odometer's scale, slip, quantization and noise, DGPS noise, outages and outliers. Specs are in the units of data sheets; each
 // model draws from its own random stream so that changing one sensor leaves the others alone.
 #include <cstdint>
 #include <optional>
@@ -57,6 +57,30 @@ class LdvSimulator {
   std::normal_distribution<double> unit_{0.0, 1.0};
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   bool in_dropout_ = false;
+};
+
+// A wheel-speed sensor: the wheels roll along the road at the route's speed; it reports that
+// speed times (1 + scale), off by the driven wheels' slip (a share of the speed per m/s^2 of
+// acceleration: they spin faster while accelerating, slower while braking), plus white noise,
+// in steps of its quantum (a CAN bus's resolution). Its misalignments are the IMU's on the body
+// (the heading: phi_mz, the pitch: the body's over the road), so the simulator knows them.
+struct OdometerSimSpec {
+  double scale = 0.02;           // tyre radius off by 2 %
+  double slip_per_mps2 = 0.002;  // 0.2 % of the speed per m/s^2
+  double noise_mps = 0.02;
+  double quantum_mps = 0.01;     // 0: not quantized
+  double rate_hz = 10.0;
+};
+
+class OdometerSimulator {
+ public:
+  OdometerSimulator(const OdometerSimSpec& spec, std::uint64_t seed);
+  OdometerSample sample(double t, double road_speed_mps, double accel_mps2);
+
+ private:
+  OdometerSimSpec spec_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_{0.0, 1.0};
 };
 
 struct GnssSpec {

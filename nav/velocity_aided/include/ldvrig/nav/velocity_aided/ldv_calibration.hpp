@@ -1,5 +1,9 @@
 #pragma once
-// The paper's DGPS-aided Kalman calibration of the 2D LDV (sections 3 and 4), closed loop.
+// The paper's DGPS-aided Kalman calibration of the 2D LDV (sections 3 and 4), closed loop; and
+// the same filter for a wheel-speed sensor (options.sensor = odometer): its states are then the
+// odometer's scale factor and its pitch and heading misalignments, its velocity the speed along
+// the vehicle's forward axis with the non-holonomic constraints (no sideways or upward motion at
+// the rear axle), and its track the odometer's dead reckoning (src/track_sensor.hpp).
 //
 // States: the 12 INS errors of ins_error_model.hpp, then phi_mz, dtheta_1, dtheta_2, then the
 // optional LDV states (common scale factor; lever arm in b; output delay), the optional GNSS
@@ -59,15 +63,14 @@
 #include "ldvrig/nav/velocity_sensors/ldv_installation.hpp"
 #include "ldvrig/nav/velocity_sensors/ldv_model.hpp"
 #include "ldvrig/nav/velocity_sensors/odometer_model.hpp"
+#include "ldvrig/nav/velocity_sensors/velocity_sensor.hpp"
 
 namespace ldvrig::nav {
 
-// The velocity sensor whose track the filter keeps: the LDV (ldv.csv) or a wheel-speed sensor
-// (odo.csv, odometer_model.hpp), whose states are its scale factor and its pitch and heading
-// misalignments in place of the LDV's.
-enum class VelocitySensor { ldv, odometer };
-
 struct CalibrationOptions {
+  // The velocity sensor whose track the filter keeps: the LDV (ldv.csv) or a wheel-speed sensor
+  // (odo.csv, odometer_model.hpp), whose states are its scale factor and its pitch and heading
+  // misalignments in place of the LDV's.
   VelocitySensor sensor = VelocitySensor::ldv;
   bool smoother = false;              // backward Rauch-Tung-Striebel pass over the stored updates
   bool estimate_scale = false;
@@ -110,14 +113,19 @@ struct CalibrationOptions {
   double theta_d = kDesignInclinationRad;
   // Navigation with known parameters (a calib.json): the filter starts from them and holds them.
   std::optional<LdvInstallation> fixed_ldv;
-  // The odometer: its speed's white noise per sample at its rate (the drive's rates_hz.odometer),
-  // what its model misses (slip under acceleration, the bumps), its parameters' priors and drift,
-  // and known parameters (a calib.json) for navigation.
+  // The odometer: its speed's white noise per sample at its rate (the drive's rates_hz.odometer);
+  // what its model misses, as velocity white noise: across the ground (slip under acceleration and
+  // in turns) and up (the body pitching over the road as it squats and brakes and on the bumps,
+  // which the non-holonomic constraints take for motion: 0.2 deg of squat at 15 m/s is 5 cm/s);
+  // its parameters' priors and drift: the pitch over the road changes with the load (a change of
+  // a random walk of 0.1 deg/sqrt(h) follows a change of 0.3 deg within the hour), the heading and the scale hardly at all; and known parameters (a calib.json)
+  // for navigation.
   double odometer_noise_mps = 0.02;
   double odometer_rate_hz = 10.0;
   double odometer_model_mps_rthz = 0.01;
+  double odometer_vertical_mps_rthz = 0.05;
   double prior_odometer_scale = 0.05, prior_odometer_angle_deg = 3.0;
-  double odometer_angle_rw_deg_rth = 1e-5, odometer_scale_rw_rth = 1e-6;
+  double odometer_pitch_rw_deg_rth = 0.1, odometer_heading_rw_deg_rth = 1e-5, odometer_scale_rw_rth = 1e-6;
   std::optional<OdometerInstallation> fixed_odometer;
   // The navigator's position is the LDV track's (dead reckoning with the INS's attitude, reset to
   // the filter's best estimate at every update): what carries the solution through an outage.

@@ -11,6 +11,8 @@
 #include "ldvrig/nav/inertial/navigation_run.hpp"
 #include "ldvrig/nav/simulator/drive_simulator.hpp"
 #include "ldvrig/nav/velocity_sensors/ldv_installation.hpp"
+#include "ldvrig/nav/velocity_sensors/odometer_model.hpp"
+#include "ldvrig/nav/velocity_sensors/velocity_sensor.hpp"
 
 namespace ldvrig::rig {
 
@@ -38,7 +40,9 @@ struct DriveInfo {
   nav::Vec3 gnss_antenna_b = nav::Vec3::Zero();   // gnss.antenna_m: the antenna from the IMU, in b
   nav::Vec3 no_slip_point_b = nav::Vec3::Zero();  // vehicle.no_slip_point_m: the rear axle's middle from the IMU, in b
   double ldv_rate_hz = 100.0;  // rates_hz.ldv: the calibration's track integrates the probes' noise at it
+  double odometer_rate_hz = 10.0;  // rates_hz.odometer: the same for the odometer's speed noise
   std::optional<nav::LdvErrors> truth_ldv;  // simulated drives only
+  std::optional<nav::OdometerErrors> truth_odometer;  // simulated drives only
   // imu: the IMU's data sheet, for the alignment's and the filters' noise and bias priors; none:
   // the paper's navigation-grade unit (imu_spec.hpp), which a command says it assumes.
   std::optional<nav::ImuSpec> imu;
@@ -54,7 +58,12 @@ class CalibrationFile {
  public:
   explicit CalibrationFile(std::filesystem::path path);
   // phi_mz_deg, dtheta1_deg, dtheta2_deg; optionally scale, lever_arm_m, delay_s.
-  nav::LdvInstallation ldv(double theta_d) const;
+  nav::LdvInstallation ldv(double theta_d) const;  // refused for an odometer's calibration
+  // Whose calibration it is: `sensor` ("ldv" where it names none, as every LDV calibration did).
+  nav::VelocitySensor sensor() const;
+  // odometer.scale, odometer.pitch_misalignment_deg, odometer.heading_misalignment_deg; refused
+  // for an LDV's calibration.
+  nav::OdometerInstallation odometer(const nav::Vec3& no_slip_point_b) const;
   // The IMU biases as the calibration estimated them: gyro_bias_deg_h, accel_bias_ug.
   nav::ImuBiases imu_biases() const;
   // The LDV it is of (provenance.dut_serial, which the FAT and `calibrate --serial` write); none
@@ -69,8 +78,11 @@ class CalibrationFile {
   std::filesystem::path path_;
   nlohmann::json json_;
   std::string sha256_;
+  void require_sensor(nav::VelocitySensor wanted) const;
 };
 nlohmann::json calibration_json(const nav::LdvErrors& e);
+// calib.json's odometer section: scale, pitch_misalignment_deg, heading_misalignment_deg.
+nlohmann::json odometer_calibration_json(const nav::OdometerErrors& e);
 // What a calib.json says of itself at its top: {"format": "ldvrig-calibration", "format_version": 2}.
 nlohmann::json calibration_format_json();
 nlohmann::json imu_biases_json(const nav::ImuBiases& biases);  // the keys of CalibrationFile::imu_biases
