@@ -81,12 +81,18 @@ nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem
 // The Kalman calibration over a drive; writes out (calib.json) and its convergence series, prints
 // its warnings; returns the JSON.
 nlohmann::json run_calibration(const std::filesystem::path& drive, const std::filesystem::path& out,
-                               std::optional<double> static_s, const GlobalOptions& global);
+                               std::optional<double> static_s, const GlobalOptions& global,
+                               nav::VelocitySensor sensor = nav::VelocitySensor::ldv);
 
 // Dead reckoning with the design values (no calib) or the parameters of a calib.json; with
-// imu_biases, the calib.json's IMU biases are taken out of the IMU's samples first.
+// imu_biases, the calib.json's IMU biases are taken out of the IMU's samples first. The sensor:
+// as asked, else the calib.json's, else the LDV where the drive has ldv.csv, else the odometer.
 nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<std::filesystem::path>& calib,
                       const std::filesystem::path& out, std::optional<double> static_s, const GlobalOptions& global,
-                      bool imu_biases = false);
+                      bool imu_biases = false, std::optional<nav::VelocitySensor> sensor = std::nullopt);
+// --velocity-sensor ldv|odometer, and the rule above that picks one where it is not given.
+void add_velocity_sensor_option(CLI::App* cmd, std::optional<nav::VelocitySensor>& sensor);
+nav::VelocitySensor velocity_sensor_for(const std::filesystem::path& drive, std::optional<nav::VelocitySensor> asked,
+                                        const std::optional<rig::CalibrationFile>& calib);
 
 }  // namespace ldvrig::app

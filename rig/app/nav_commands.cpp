@@ -1,4 +1,4 @@
-// ldvrig ins and ldvrig dr: pure inertial navigation and LDV dead reckoning over a drive.
+// ldvrig ins and ldvrig dr: pure inertial navigation and dead reckoning (LDV or odometer) over a drive.
 #include <fmt/format.h>
 
 #include <numbers>
@@ -89,48 +89,82 @@ nlohmann::json run_ins(const std::filesystem::path& drive, const std::filesystem
   return finish_nav_output(j, r, out);
 }
 
+// Whose speeds dead reckoning and navigation go by: as asked; else the calibration's sensor;
+// else the LDV where the drive has ldv.csv, and the odometer where it has only odo.csv.
+nav::VelocitySensor velocity_sensor_for(const std::filesystem::path& drive, std::optional<nav::VelocitySensor> asked,
+                                        const std::optional<rig::CalibrationFile>& calib) {
+  if (asked) return *asked;
+  if (calib) return calib->sensor();
+  std::error_code ec;
+  if (!std::filesystem::exists(drive / "ldv.csv", ec) && std::filesystem::exists(drive / "odo.csv", ec)) return nav::VelocitySensor::odometer;
+  return nav::VelocitySensor::ldv;
+}
+
 nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<std::filesystem::path>& calib,
                       const std::filesystem::path& out, std::optional<double> static_s, const GlobalOptions& global,
-                      bool imu_biases) {
+                      bool imu_biases, std::optional<nav::VelocitySensor> asked_sensor) {
   const rig::DriveInfo info = rig::read_drive_info(drive);
-  nav::LdvInstallation params;
-  params.theta_d = info.theta_d;
-  std::optional<nav::ImuBiases> biases;
-  if (calib) {
-    const rig::CalibrationFile file(*calib);
-    params = file.ldv(info.theta_d);
-    if (imu_biases) biases = file.imu_biases();
-  } else if (imu_biases) {
+  std::optional<rig::CalibrationFile> file;
+  if (calib) file.emplace(*calib);
+  if (imu_biases && !file)
     throw rig::InputError("--imu-biases takes the biases from --calib FILE: give the calib.json of `ldvrig calibrate`");
-  }
-  params.no_slip_point_b = info.no_slip_point_b;
+  const nav::VelocitySensor sensor = velocity_sensor_for(drive, asked_sensor, file);
+  const bool odometer = sensor == nav::VelocitySensor::odometer;
   nav::NavRunOptions options = run_options(info, static_s);
-  options.imu_biases = biases;
+  if (imu_biases) options.imu_biases = file->imu_biases();
+  nlohmann::json parameters;
+  nav::NavigatorFactory navigator;
   nav::DrCounters counters;
+  if (odometer) {
+    const nav::OdometerInstallation params = file ? file->odometer(info.no_slip_point_b) : nav::OdometerInstallation{{}, info.no_slip_point_b};
+    parameters = rig::odometer_calibration_json(params.errors);
+    navigator = nav::odometer_dead_reckoning_navigator(drive, params, &counters);
+  } else {
+    nav::LdvInstallation params;
+    params.theta_d = info.theta_d;
+    if (file) params = file->ldv(info.theta_d);
+    params.no_slip_point_b = info.no_slip_point_b;
+    parameters = rig::calibration_json(params.errors);
+    parameters["lever_arm_m"] = rig::vec3_json(params.lever_arm_b);
+    parameters["delay_s"] = params.delay_s;
+    parameters["theta_d_deg"] = info.theta_d / kDeg;
+    navigator = nav::dead_reckoning_navigator(drive, params, &counters);
+  }
+  const std::string csv = odometer ? "odo.csv" : "ldv.csv";
+  std::error_code ec;
+  if (!std::filesystem::exists(drive / csv, ec))
+    throw rig::InputError(fmt::format("{}: no such file: dead reckoning with the {} needs its speeds{}", (drive / csv).string(),
+                                      odometer ? "odometer" : "LDV",
+                                      odometer ? "" : " (a drive with only a wheel speed: --velocity-sensor odometer)"));
   rig::ProgressBar bar("dr", !global.quiet);
-  const nav::NavRunResult r = nav::run_navigation(drive, options,
-                                                  nav::dead_reckoning_navigator(drive, params, &counters),
-                                                  bar.reporter());
+  const nav::NavRunResult r = nav::run_navigation(drive, options, navigator, bar.reporter());
   bar.finish();
-  if (counters.ldv_samples <= counters.ldv_invalid)
-    throw rig::InputError((drive / "ldv.csv").string() + ": no valid LDV sample after the alignment (" +
-                          std::to_string(counters.ldv_samples) + " read): dead reckoning has no speed to go by");
+  if (counters.samples <= counters.invalid)
+    throw rig::InputError(fmt::format("{}: no valid {} sample after the alignment ({} read): dead reckoning has no speed to go by",
+                                      (drive / csv).string(), odometer ? "odometer" : "LDV", counters.samples));
   nlohmann::json j = rig::nav_run_json(r, drive);
   j["command"] = "dr";
-  j["ldv"] = rig::calibration_json(params.errors);
-  j["ldv"]["lever_arm_m"] = {params.lever_arm_b.x(), params.lever_arm_b.y(), params.lever_arm_b.z()};
-  j["ldv"]["delay_s"] = params.delay_s;
-  j["ldv"]["theta_d_deg"] = info.theta_d / kDeg;
-  j["ldv"]["source"] = calib ? std::filesystem::absolute(*calib).string() : std::string("design values");
+  j["velocity_sensor"] = nav::sensor_name(sensor);
+  const std::string name = odometer ? "odometer" : "ldv";
+  j[name] = parameters;
+  j[name]["source"] = calib ? std::filesystem::absolute(*calib).string() : std::string(odometer ? "nominal: no scale error, no misalignment" : "design values");
   if (options.imu_biases) {
     j["imu_biases"] = rig::imu_biases_json(*options.imu_biases);
     j["imu_biases"]["source"] = std::filesystem::absolute(*calib).string();
   } else {
     j["imu_biases"] = "none: the alignment's own estimates";
   }
-  j["ldv_samples"] = counters.ldv_samples;
-  j["ldv_invalid_samples"] = counters.ldv_invalid;
+  j[name + "_samples"] = counters.samples;
+  j[name + "_invalid_samples"] = counters.invalid;
   return finish_nav_output(j, r, out);
+}
+
+void add_velocity_sensor_option(CLI::App* cmd, std::optional<nav::VelocitySensor>& sensor) {
+  cmd->add_option("--velocity-sensor", sensor,
+                  "Whose speeds: ldv (ldv.csv) or odometer (odo.csv, a wheel-speed sensor). Default: --calib's sensor, else\n"
+                  "the LDV where the drive has ldv.csv, else the odometer")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, nav::VelocitySensor>{{"ldv", nav::VelocitySensor::ldv},
+                                                                                    {"odometer", nav::VelocitySensor::odometer}}));
 }
 
 void add_drive_options(CLI::App* cmd, std::filesystem::path& drive, std::filesystem::path& out,
@@ -161,23 +195,27 @@ void add_dr_command(CLI::App& app, const GlobalOptions& global) {
     std::optional<std::filesystem::path> calib;
     std::optional<double> static_s;
     bool imu_biases = false;
+    std::optional<nav::VelocitySensor> sensor;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "dr",
-      "Dead reckoning from the gyros and the 2D LDV, with height, no GNSS (paper Figs. 7 and 10).\n"
-      "Without --calib the LDV's design values; with it the calibrated parameters. Writes OUT (JSON:\n"
+      "Dead reckoning from the gyros and the 2D LDV (or a wheel-speed sensor), with height, no GNSS (paper\n"
+      "Figs. 7 and 10). Without --calib the LDV's design values (the odometer's nominal ones); with it the\n"
+      "calibrated parameters. Writes OUT (JSON:\n"
       "max_horizontal_error_m, max_altitude_error_m, distance_m, and the same with _truth appended where\n"
       "the drive has truth) and its error time series as <stem>_errors.csv beside it.");
   add_drive_options(cmd, a->drive, a->out, a->static_s, "JSON summary to write");
-  CLI::Option* calib = cmd->add_option("--calib", a->calib, "calib.json with phi_mz_deg, dtheta1_deg, dtheta2_deg")->check(CLI::ExistingFile);
+  CLI::Option* calib = cmd->add_option("--calib", a->calib, "calib.json of `ldvrig calibrate` (the LDV's, or with sensor odometer the odometer's)")
+                           ->check(CLI::ExistingFile);
+  add_velocity_sensor_option(cmd, a->sensor);
   cmd->add_flag("--imu-biases", a->imu_biases,
                 "Take the IMU's gyro and accelerometer biases that --calib's calibration estimated out of every sample, "
                 "before the alignment and the dead reckoning (for the drive they were estimated on, or a later one of the "
                 "same IMU): the alignment's heading and tilt then no longer carry them")
       ->needs(calib);
   cmd->callback([a, &global] {
-    print_nav_summary("dr", run_dr(a->drive, a->calib, a->out, a->static_s, global, a->imu_biases), a->out);
+    print_nav_summary("dr", run_dr(a->drive, a->calib, a->out, a->static_s, global, a->imu_biases, a->sensor), a->out);
   });
 }
 

@@ -37,6 +37,20 @@ void run_paper(const PaperArgs& a, const GlobalOptions& global) {
   const nlohmann::json cal = run_calibration(drive, calib, std::nullopt, global);
   const nlohmann::json dr_cal = run_dr(drive, calib, a.out / "dr_calibrated.json", std::nullopt, global);
   const nlohmann::json dr_cal_biases = run_dr(drive, calib, a.out / "dr_calibrated_imu_biases.json", std::nullopt, global, true);
+  // The same with the wheel-speed sensor in the LDV's place (its truth: the drive's end).
+  const std::filesystem::path odometer_true = a.out / "calib_odometer_true.json";
+  nlohmann::json odometer_truth = rig::calibration_format_json();
+  odometer_truth["sensor"] = "odometer";
+  odometer_truth["odometer"] = meta["truth"]["odometer"];
+  for (const char* k : {"slip_per_mps2", "noise_mps", "quantum_mps", "pitch_misalignment_start_deg"}) odometer_truth["odometer"].erase(k);
+  rig::write_json_file(odometer_true, odometer_truth);
+  const auto odometer = nav::VelocitySensor::odometer;
+  const nlohmann::json dr_odo_true = run_dr(drive, odometer_true, a.out / "dr_odometer_true.json", std::nullopt, global, false, odometer);
+  const std::filesystem::path calib_odo = a.out / "calib_odometer.json";
+  const nlohmann::json cal_odo = run_calibration(drive, calib_odo, std::nullopt, global, odometer);
+  const nlohmann::json dr_odo = run_dr(drive, calib_odo, a.out / "dr_odometer_calibrated.json", std::nullopt, global, false, odometer);
+  const nlohmann::json dr_odo_biases =
+      run_dr(drive, calib_odo, a.out / "dr_odometer_calibrated_imu_biases.json", std::nullopt, global, true, odometer);
 
   std::optional<nlohmann::json> floor_ins, floor_dr;
   if (a.floor) {
@@ -71,11 +85,25 @@ void run_paper(const PaperArgs& a, const GlobalOptions& global) {
   row("DR, calibrated + IMU biases, altitude", num(dr_cal_biases, "max_altitude_error_m"), num(dr_cal_biases, "max_altitude_error_truth_m"), "-");
   row("DR, true parameters, horizontal (floor)", num(dr_true, "max_horizontal_error_m"), num(dr_true, "max_horizontal_error_truth_m"), "-");
   row("DR, true parameters, altitude (floor)", num(dr_true, "max_altitude_error_m"), num(dr_true, "max_altitude_error_truth_m"), "-");
+  row("odometer DR, calibrated, horizontal", num(dr_odo, "max_horizontal_error_m"), num(dr_odo, "max_horizontal_error_truth_m"), "-");
+  row("odometer DR, calibrated, altitude", num(dr_odo, "max_altitude_error_m"), num(dr_odo, "max_altitude_error_truth_m"), "-");
+  row("odometer DR, calibrated + IMU biases, horiz.", num(dr_odo_biases, "max_horizontal_error_m"),
+      num(dr_odo_biases, "max_horizontal_error_truth_m"), "-");
+  row("odometer DR, calibrated + IMU biases, alt.", num(dr_odo_biases, "max_altitude_error_m"), num(dr_odo_biases, "max_altitude_error_truth_m"), "-");
+  row("odometer DR, true parameters, horizontal", num(dr_odo_true, "max_horizontal_error_m"), num(dr_odo_true, "max_horizontal_error_truth_m"), "-");
+  row("odometer DR, true parameters, altitude", num(dr_odo_true, "max_altitude_error_m"), num(dr_odo_true, "max_altitude_error_truth_m"), "-");
   fmt::print("\n{:<12} {:>14} {:>14} {:>12}   (Fig. 8; the truth is the paper's result)\n", "calibration", "estimate [deg]", "error [deg]", "sigma [deg]");
   for (const char* p : {"phi_mz", "dtheta1", "dtheta2"}) {
     const std::string k = std::string(p) + "_deg";
     const double est = num(cal, k.c_str()), truth = num(calibration_truth, k.c_str());
     fmt::print("{:<12} {:>14.5f} {:>+14.5f} {:>12.5f}\n", p, est, est - truth, num(cal, ("sigma_" + k).c_str()));
+  }
+  fmt::print("\n{:<28} {:>14} {:>14} {:>12}   (the truth: the drive's end)\n", "odometer calibration", "estimate", "error", "sigma");
+  const nlohmann::json& oe = cal_odo["odometer"];
+  const nlohmann::json& ot = odometer_truth["odometer"];
+  for (const char* k : {"scale", "pitch_misalignment_deg", "heading_misalignment_deg"}) {
+    const double est = num(oe, k), truth = num(ot, k);
+    fmt::print("{:<28} {:>14.6f} {:>+14.6f} {:>12.6f}\n", k, est, est - truth, num(oe, (std::string("sigma_") + k).c_str()));
   }
   fmt::print("outputs in {}\n", a.out.string());
 }
@@ -90,7 +118,9 @@ void add_paper_command(CLI::App& app, const GlobalOptions& global) {
       "scenario, then pure INS, DR with the design values, the Kalman calibration, DR with the calibrated\n"
       "and with the true LDV parameters. Writes OUT/drive/, OUT/ins.json, OUT/dr_design.json, OUT/calib.json\n"
       "(with _convergence.csv), OUT/dr_calibrated.json, OUT/dr_calibrated_imu_biases.json (the calibration's IMU\n"
-      "biases taken out too), OUT/dr_true.json (each DR and INS with _errors.csv).");
+      "biases taken out too), OUT/dr_true.json (each DR and INS with _errors.csv); and the same with the drive's\n"
+      "odometer: OUT/calib_odometer.json, OUT/dr_odometer_calibrated.json, OUT/dr_odometer_calibrated_imu_biases.json,\n"
+      "OUT/dr_odometer_true.json.");
   cmd->add_option("--seed", a->seed, "Random seed")->capture_default_str();
   cmd->add_option("--scenario", a->scenario, "The paper's route, or the same drive along the straighter 'long' road")
       ->check(CLI::IsMember({"paper", "long"}))->capture_default_str();

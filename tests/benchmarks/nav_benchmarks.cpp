@@ -55,7 +55,7 @@ void BM_DeadReckoning(benchmark::State& state) {
   for (auto _ : state) {
     NavState start;
     start.pos = {0.49, 1.97, 50.0};
-    DeadReckoner dr(start, ConingSculling(), model);
+    DeadReckoner<LdvDeadReckoningSensor> dr(start, ConingSculling(), InstalledLdv(model));
     LdvSample ldv{0.0, 3.4, 3.3, true};
     for (const ImuSample& s : imu) {
       ldv.t = s.t;

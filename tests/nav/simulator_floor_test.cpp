@@ -38,6 +38,6 @@ TEST_F(SimulatorFloor, DeadReckoningFollowsTruthWithinADecimetreAnd5cm) {
   EXPECT_LT(r.vs_truth->max_horizontal_m, 0.1);
   EXPECT_LT(r.vs_truth->max_altitude_m, 0.05);
   EXPECT_NEAR(r.distance_m, 55600.0, 100.0);
-  EXPECT_EQ(counters.ldv_invalid, 0u);
-  EXPECT_GT(counters.ldv_samples, 670000u);
+  EXPECT_EQ(counters.invalid, 0u);
+  EXPECT_GT(counters.samples, 670000u);
 }

@@ -50,7 +50,6 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
   const long every_gnss = decimation(c.imu_hz, c.gnss.rate_hz, "the IMU and DGPS rates");
   const long every_truth = decimation(c.imu_hz, c.truth_hz, "the IMU and truth rates");
   const long every_odometer = decimation(c.imu_hz, c.odometer.rate_hz, "the IMU and odometer rates");
-  double pitch_sum = 0.0, driven_s = 0.0;
   const long epochs = std::lround(sr.route.duration() * c.imu_hz);
   if (c.gnss.time_offset_s < 0.0 || c.gnss.time_offset_s * c.imu_hz >= 1.0)
     throw std::invalid_argument("the DGPS time offset must lie within one IMU interval");
@@ -61,6 +60,9 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
   summary.duration_s = sr.route.duration();
   summary.distance_m = sr.route.distance();
   summary.imu_errors = imu_errors.errors();
+  // The road's direction in b is Rz(phi_mz) Rx(-body pitch over the road) y (vehicle_motion.hpp).
+  for (const LoadChange& l : sr.loads) (l.t <= 0.0 ? summary.odometer_pitch_start_rad : summary.odometer_pitch_end_rad) -= l.delta_pitch_rad;
+  summary.odometer_pitch_end_rad += summary.odometer_pitch_start_rad;
 
   ContinuousImu imu(
       [&motion](double t) {
@@ -94,11 +96,6 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
       const RoutePoint r = sr.route.at(t);
       sink.odometer(odometer.sample(t, r.speed, r.accel));
       ++summary.odometer_samples;
-      if (r.speed > 0.0) {
-        // The road's direction in b is Rz(phi_mz) Rx(-body pitch over the road) y (vehicle_motion.hpp).
-        pitch_sum -= roughness.pitch(t, r.speed, r.accel, r.jerk).angle;
-        driven_s += 1.0;
-      }
     }
     if (k % every_gnss == 0 && !gnss.in_outage(t)) {
       // Tagged at its own epoch, of the position a latency before it (trapezoidal from this epoch).
@@ -115,7 +112,6 @@ SimulationSummary simulate_drive(const ScenarioConfig& c, DriveSink& sink, const
     }
     if (progress && k % progress_every == 0) progress(static_cast<double>(k) / static_cast<double>(epochs));
   }
-  if (driven_s > 0.0) summary.odometer_pitch_rad = pitch_sum / driven_s;
   if (progress) progress(1.0);
   return summary;
 }

@@ -61,7 +61,8 @@ const std::vector<std::string> kDriveJsonKeys{
     "ldv.serial", "ldv.theta_d_deg", "ldv.wavelength_m", "ldv.convention",
     "truth.ldv.phi_mz_deg", "truth.ldv.dtheta1_deg", "truth.ldv.dtheta2_deg", "truth.ldv.scale", "truth.ldv.lever_arm_m",
     "truth.ldv.delay_s", "truth.ldv.noise_mps", "truth.ldv.dropout_fraction",
-    "truth.odometer.scale", "truth.odometer.pitch_misalignment_deg", "truth.odometer.heading_misalignment_deg",
+    "truth.odometer.scale", "truth.odometer.pitch_misalignment_deg", "truth.odometer.pitch_misalignment_start_deg",
+    "truth.odometer.heading_misalignment_deg",
     "truth.odometer.slip_per_mps2", "truth.odometer.noise_mps", "truth.odometer.quantum_mps",
     "truth.imu.gyro_bias_deg_h", "truth.imu.accel_bias_ug", "truth.imu.arw_deg_rth", "truth.imu.vrw_ug_rthz",
     "truth.gnss.sigma_horizontal_m", "truth.gnss.sigma_up_m", "truth.gnss.outages", "truth.gnss.outlier_fraction",
@@ -177,7 +178,8 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& c, const nav::Sim
                {"convention", "dtheta_i = theta_i - theta_d; C_m_b = Rz(phi_mz) (see docs/conventions.md)"}}},
       {"truth",
        {{"ldv", truth_ldv},
-        {"odometer", {{"scale", c.odometer.scale}, {"pitch_misalignment_deg", s.odometer_pitch_rad / kDeg},
+        {"odometer", {{"scale", c.odometer.scale}, {"pitch_misalignment_deg", s.odometer_pitch_end_rad / kDeg},
+                      {"pitch_misalignment_start_deg", s.odometer_pitch_start_rad / kDeg},
                       {"heading_misalignment_deg", c.ldv.truth.phi_mz / kDeg}, {"slip_per_mps2", c.odometer.slip_per_mps2},
                       {"noise_mps", c.odometer.noise_mps}, {"quantum_mps", c.odometer.quantum_mps}}},
         {"imu", {{"gyro_bias_deg_h", vec3_json(s.imu_errors.gyro_bias, 3600.0 / kDeg)},
@@ -269,7 +271,8 @@ DriveInfo read_drive_info(const std::filesystem::path& dir) {
     e.scale = number_in(j, "truth.odometer.scale", std::nullopt, -kMaxScaleError, kMaxScaleError, file);
     e.pitch = number_in(j, "truth.odometer.pitch_misalignment_deg", std::nullopt, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, file, " deg") * kDeg;
     e.heading = number_in(j, "truth.odometer.heading_misalignment_deg", std::nullopt, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, file, " deg") * kDeg;
-    info.truth_odometer = e;
+    number_in(j, "truth.odometer.pitch_misalignment_start_deg", 0.0, -kMaxAngleErrorDeg, kMaxAngleErrorDeg, file, " deg");
+    info.truth_odometer = e;  // at the drive's end
   }
   return info;
 }

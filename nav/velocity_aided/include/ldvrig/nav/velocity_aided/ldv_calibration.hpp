@@ -117,13 +117,13 @@ struct CalibrationOptions {
   // what its model misses, as velocity white noise: across the ground (slip under acceleration and
   // in turns) and up (the body pitching over the road as it squats and brakes and on the bumps,
   // which the non-holonomic constraints take for motion: 0.2 deg of squat at 15 m/s is 5 cm/s);
-  // its parameters' priors and drift: the pitch over the road changes with the load (a change of
-  // a random walk of 0.1 deg/sqrt(h) follows a change of 0.3 deg within the hour), the heading and the scale hardly at all; and known parameters (a calib.json)
-  // for navigation.
+  // its parameters' priors and drift: the pitch over the road changes with the load (a random walk
+  // of 0.1 deg/sqrt(h) follows a change of 0.3 deg within the hour), the heading and the scale
+  // hardly at all; and known parameters (a calib.json) for navigation.
   double odometer_noise_mps = 0.02;
   double odometer_rate_hz = 10.0;
-  double odometer_model_mps_rthz = 0.01;
-  double odometer_vertical_mps_rthz = 0.05;
+  double odometer_model_mps_rthz = 0.0003;
+  double odometer_vertical_mps_rthz = 0.005;
   double prior_odometer_scale = 0.05, prior_odometer_angle_deg = 3.0;
   double odometer_pitch_rw_deg_rth = 0.1, odometer_heading_rw_deg_rth = 1e-5, odometer_scale_rw_rth = 1e-6;
   std::optional<OdometerInstallation> fixed_odometer;
