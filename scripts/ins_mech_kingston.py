@@ -5,17 +5,26 @@ alone, from 600 s on) on the Kingston fixture, adapted only to the files present
 are given to its loader as columns and whose axes are already x right, y forward, z up (no y
 flip); the biases its __main__ takes out are taken out. Prints its horizontal error against SPAN.
 
-  ins_mech_kingston.py PATH/TO/INS_mech.py [FIXTURE_DIR]
+  ins_mech_kingston.py [--ins-mech INS_mech.py] [--fixture DIR] [--errors-csv FILE]
+
+(default: third_party/full_imu_mechanization/INS_mech.py and fixtures/drives/kingston-2008);
+--errors-csv writes its horizontal error against SPAN, t,horizontal_m, once a second.
 
 Needs Debian's python3-numpy, -scipy, -matplotlib, -pandas (INS_mech.py imports them).
 """
-import importlib.util, os, sys, tempfile
+import argparse, importlib.util, os, sys, tempfile
 import numpy as np, scipy.io as sio
 import matplotlib; matplotlib.use("Agg")
-spec = importlib.util.spec_from_file_location("INS_mech", sys.argv[1])
+here = os.path.dirname(os.path.abspath(__file__))
+ap = argparse.ArgumentParser(description="INS_mech.py on the Kingston fixture, its error against SPAN")
+ap.add_argument("--ins-mech", default=os.path.join(here, "../third_party/full_imu_mechanization/INS_mech.py"))
+ap.add_argument("--fixture", default=os.path.join(here, "../fixtures/drives/kingston-2008"))
+ap.add_argument("--errors-csv")
+args = ap.parse_args()
+spec = importlib.util.spec_from_file_location("INS_mech", args.ins_mech)
 m = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(m)
-F = (sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), "../fixtures/drives/kingston-2008")) + "/"
+F = args.fixture + "/"
 ref = m.load_REF_dataset(F + "INSPVA.mat", 10)
 # The file present holds row vectors where INS_mech.py's loader reads columns: the same data as columns.
 fw = sio.loadmat(F + "f_w_IMSseconds_dt.mat")
@@ -48,3 +57,9 @@ dn = np.radians(lat - rlat) * R; de = np.radians(lon - rlon) * R * np.cos(np.rad
 err = np.hypot(dn, de)
 d = np.sum(np.hypot(np.diff(np.radians(rlat)) * R, np.diff(np.radians(rlon)) * R * np.cos(np.radians(rlat[1:]))))
 print("INS_mech from %.0f to %.0f s: final %.1f m, max %.1f m, RMS %.1f m over %.1f km" % (t[0], t[-1], err[-1], err.max(), np.sqrt(np.mean(err**2)), d / 1000))
+if args.errors_csv:
+    with open(args.errors_csv + ".partial", "w") as f:
+        f.write("t,horizontal_m\n")
+        for k in range(0, len(t), 10):
+            f.write("%.3f,%.3f\n" % (t[k], err[k]))
+    os.replace(args.errors_csv + ".partial", args.errors_csv)

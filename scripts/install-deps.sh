@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git time python3 python3-yaml jq
   clang libclang-rt-14-dev
-  zlib1g-dev libmatio-dev python3-scipy libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtomlplusplus-dev
+  zlib1g-dev libmatio-dev python3-scipy python3-pandas python3-matplotlib libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtomlplusplus-dev
   libmodbus-dev mbpoll socat
   libusb-1.0-0-dev umockdev libumockdev-dev libglib2.0-dev libreaderwriterqueue-dev libisal-dev
   libsqlite3-dev libpq-dev postgresql libssl-dev libcpp-httplib-dev chromium

@@ -99,7 +99,7 @@ gtest_discover_tests(postgres_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 
 
 add_executable(cli_tests rig/cli_test.cpp rig/procedure_test.cpp rig/bad_inputs_test.cpp
   rig/full_disk_test.cpp rig/fleet_report_page_test.cpp rig/drive_format_doc_test.cpp rig/calibration_file_test.cpp rig/import_cli_test.cpp rig/real_drive_test.cpp
-  rig/interlock_cli_test.cpp)
+  rig/interlock_cli_test.cpp rig/odometer_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE ldvrig_procedures ldvrig_nav_files ldvrig_fixtures GTest::gmock GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE LDVRIG_BINARY="$<TARGET_FILE:ldvrig>" LDVRIG_TEST_PLANS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/rig/plans"
   LDVRIG_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" LDVRIG_MAKE_FLEET="$<TARGET_FILE:make_fleet>"

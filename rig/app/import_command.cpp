@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -62,6 +63,12 @@ void run_import(const std::string& format, const ImportOptions& o, const Importe
       throw nav::DriveFormatError(fmt::format("the IMU's median interval of {:g} s is a rate of {:g} Hz, outside 1 Hz .. 100 kHz: "
                                               "not an IMU's times (seconds in another unit?)",
                                               *checked.imu_interval_s(), *drive.imu_rate_hz));
+    if (n.odometer >= 2) {
+      // Its mean rate, to a thousandth of a hertz, within drive.json's bounds (a calibration
+      // integrates the speed's noise at it).
+      const double odometer_span_s = *n.last_odometer_t - *n.first_odometer_t;
+      drive.odometer_rate_hz = std::clamp(std::round(1000.0 * static_cast<double>(n.odometer - 1) / odometer_span_s) / 1000.0, 1.0, 100000.0);
+    }
     if (o.static_s) {
       drive.static_s = *o.static_s;
     } else if (const std::optional<double> found = checked.found_static_s(); found && *found >= 10.0) {

@@ -1,5 +1,5 @@
-// ldvrig navigate: DGPS/INS/LDV integrated navigation over a drive, bridging DGPS outages with
-// the INS and the LDV, each outage scored against the truth (or the DGPS).
+// ldvrig navigate: DGPS/INS/LDV (or odometer) integrated navigation over a drive, bridging DGPS
+// outages with the INS and the velocity sensor, each outage scored against the truth (or the DGPS).
 #include <fmt/format.h>
 
 #include <numbers>
@@ -23,6 +23,7 @@ struct NavigateArgs {
   std::vector<std::string> outages;
   std::optional<double> static_s;
   double gnss_latency_s = 0.0, gnss_correlation_s = 0.0;
+  std::optional<nav::VelocitySensor> sensor;
 };
 
 nlohmann::json outage_json(const nav::OutageScore& s) {
@@ -32,6 +33,8 @@ nlohmann::json outage_json(const nav::OutageScore& s) {
           {"max_horizontal_error_m", s.max_horizontal_error_m},
           {"max_altitude_error_m", s.max_altitude_error_m},
           {"error_pct_distance", s.error_pct_distance},
+          {"end_horizontal_error_m", s.end_horizontal_error_m},
+          {"end_error_pct_distance", s.end_error_pct_distance},
           {"against", s.against_truth ? "truth" : "DGPS"},
           {"epochs_compared", s.epochs}};
 }
@@ -47,7 +50,17 @@ void navigate(const NavigateArgs& a, const GlobalOptions& global) {
   fo.gnss_antenna_b = info.gnss_antenna_b;
   fo.no_slip_point_b = info.no_slip_point_b;
   fo.imu = run.alignment.imu;
-  if (a.calib) fo.fixed_ldv = rig::CalibrationFile(*a.calib).ldv(info.theta_d);  // held, not estimated
+  fo.odometer_rate_hz = info.odometer_rate_hz;
+  std::optional<rig::CalibrationFile> calib;
+  if (a.calib) calib.emplace(*a.calib);
+  fo.sensor = velocity_sensor_for(a.drive, a.sensor, calib);
+  const bool odometer = fo.sensor == nav::VelocitySensor::odometer;
+  // Held, not estimated.
+  if (calib && odometer) fo.fixed_odometer = calib->odometer(info.no_slip_point_b);
+  if (calib && !odometer) fo.fixed_ldv = calib->ldv(info.theta_d);
+  const std::filesystem::path samples = a.drive / (odometer ? "odo.csv" : "ldv.csv");
+  if (std::error_code ec; !std::filesystem::exists(samples, ec))
+    throw rig::InputError(fmt::format("{}: no such file: navigation with the {} needs its speeds", samples.string(), odometer ? "odometer" : "LDV"));
 
   std::vector<nav::GnssOutage> outages;
   const double static_end = nav::static_period(a.drive, run).end_t;  // on the drive's own clock
@@ -69,18 +82,29 @@ void navigate(const NavigateArgs& a, const GlobalOptions& global) {
 
   nlohmann::json j = rig::nav_run_json(nr, a.drive);
   j["command"] = "navigate";
-  j["solution"] = "DGPS/INS/LDV: the calibration filter over the fixes outside the outages; the position is the LDV's track "
-                  "(the LDV's velocity with the INS's attitude), reset to the filter's estimate at every DGPS update";
-  nlohmann::json ldv = rig::calibration_json(result->ldv);
-  if (a.calib) {
-    ldv["source"] = std::filesystem::absolute(*a.calib).string();
+  const std::string name = odometer ? "odometer" : "LDV";
+  j["velocity_sensor"] = nav::sensor_name(fo.sensor);
+  j["solution"] = fmt::format("DGPS/INS/{}: the calibration filter over the fixes outside the outages; the position is the {}'s track "
+                              "(its velocity with the INS's attitude), reset to the filter's estimate at every DGPS update",
+                              name, name);
+  nlohmann::json parameters;
+  if (odometer) {
+    parameters = rig::odometer_calibration_json(result->odometer->errors);
+    if (!a.calib) {
+      parameters["sigma_scale"] = result->odometer->sigma.x();
+      parameters["sigma_pitch_misalignment_deg"] = result->odometer->sigma.y() / kDeg;
+      parameters["sigma_heading_misalignment_deg"] = result->odometer->sigma.z() / kDeg;
+    }
   } else {
-    ldv["source"] = "estimated online";
-    ldv["sigma_phi_mz_deg"] = result->sigma_ldv.x() / kDeg;
-    ldv["sigma_dtheta1_deg"] = result->sigma_ldv.y() / kDeg;
-    ldv["sigma_dtheta2_deg"] = result->sigma_ldv.z() / kDeg;
+    parameters = rig::calibration_json(result->ldv);
+    if (!a.calib) {
+      parameters["sigma_phi_mz_deg"] = result->sigma_ldv.x() / kDeg;
+      parameters["sigma_dtheta1_deg"] = result->sigma_ldv.y() / kDeg;
+      parameters["sigma_dtheta2_deg"] = result->sigma_ldv.z() / kDeg;
+    }
   }
-  j["ldv"] = ldv;
+  parameters["source"] = a.calib ? std::filesystem::absolute(*a.calib).string() : std::string("estimated online");
+  j[odometer ? "odometer" : "ldv"] = parameters;
   j["updates"] = result->updates;
   j["rejected_fixes"] = result->rejected_fixes;
   j["outages"] = nlohmann::json::array();
@@ -90,9 +114,9 @@ void navigate(const NavigateArgs& a, const GlobalOptions& global) {
   print_nav_summary("navigate", j, a.out);
   for (const nav::OutageScore& s : scores)
     fmt::print("  outage {:.0f} s + {:.0f} s: {:.0f} m driven, max error {:.2f} m horizontal ({:.4f} % of the distance), "
-               "{:.2f} m altitude, against {}\n",
+               "{:.2f} m at its end ({:.4f} %), {:.2f} m altitude, against {}\n",
                s.outage.start_s, s.outage.duration_s, s.distance_m, s.max_horizontal_error_m, s.error_pct_distance,
-               s.max_altitude_error_m, s.against_truth ? "the truth" : "the DGPS");
+               s.end_horizontal_error_m, s.end_error_pct_distance, s.max_altitude_error_m, s.against_truth ? "the truth" : "the DGPS");
 }
 
 }  // namespace
@@ -101,13 +125,16 @@ void add_navigate_command(CLI::App& app, const GlobalOptions& global) {
   auto a = std::make_shared<NavigateArgs>();
   CLI::App* cmd = app.add_subcommand(
       "navigate",
-      "DGPS/INS/LDV integrated navigation over a drive: the calibration filter as the navigator, with the LDV's\n"
-      "parameters held at --calib's (else estimated online), bridging each DGPS outage (--outage, and the drive's\n"
-      "own gaps in gnss.csv) with the INS and the LDV. Writes OUT (JSON: the solution's summary and `outages`: start_s,\n"
-      "duration_s, distance_m, max_horizontal_error_m, max_altitude_error_m, error_pct_distance, against the truth\n"
+      "DGPS/INS/LDV (or odometer) integrated navigation over a drive: the calibration filter as the navigator, with\n"
+      "the sensor's parameters held at --calib's (else estimated online), bridging each DGPS outage (--outage, and the\n"
+      "drive's own gaps in gnss.csv) with the INS and the LDV or the odometer. Writes OUT (JSON: the solution's summary and `outages`: start_s,\n"
+      "duration_s, distance_m, max_horizontal_error_m, max_altitude_error_m, error_pct_distance, end_horizontal_error_m,\n"
+      "end_error_pct_distance, against the truth "
       "where the drive has it, else the DGPS) and its error series as <stem>_errors.csv beside it.");
   add_drive_options(cmd, a->drive, a->out, a->static_s, "nav.json to write");
-  cmd->add_option("--calib", a->calib, "calib.json whose LDV parameters to hold (from `ldvrig calibrate` or a FAT)")->check(CLI::ExistingFile);
+  cmd->add_option("--calib", a->calib, "calib.json whose parameters to hold (the LDV's from `ldvrig calibrate` or a FAT, or an odometer's)")
+      ->check(CLI::ExistingFile);
+  add_velocity_sensor_option(cmd, a->sensor);
   cmd->add_option("--gnss-latency-s", a->gnss_latency_s, "How late the receiver tags its fixes: a fix tagged t holds the position of t minus this")
       ->capture_default_str()->check(finite_in(0.0, 1.0));
   cmd->add_option("--gnss-correlation-s", a->gnss_correlation_s,

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -71,4 +72,36 @@ TEST(SensorModels, GnssOutagesAndOutliers) {
   }
   EXPECT_NEAR(outliers / static_cast<double>(n), 0.01, 0.002);
   EXPECT_NEAR(std::sqrt(sum2_up / n), 0.02, 0.001);
+}
+
+TEST(SensorModels, TheOdometerScalesSlipsQuantizesAndNeverGoesBackwards) {
+  OdometerSimSpec spec;
+  spec.noise_mps = 0.0;
+  spec.quantum_mps = 0.0;
+  OdometerSimulator exact(spec, 7);
+  // Cruising: (1 + scale) times the road speed; accelerating at 2 m/s^2: 0.4 % more (slip).
+  EXPECT_NEAR(exact.sample(1.0, 10.0, 0.0).speed_mps, 10.2, 1e-12);
+  EXPECT_NEAR(exact.sample(1.1, 10.0, 2.0).speed_mps, 10.2 * 1.004, 1e-12);
+  EXPECT_NEAR(exact.sample(1.2, 10.0, -2.0).speed_mps, 10.2 * 0.996, 1e-12);
+  spec.quantum_mps = 0.25;
+  OdometerSimulator coarse(spec, 7);
+  const OdometerSample q = coarse.sample(2.0, 10.0, 0.0);
+  EXPECT_DOUBLE_EQ(q.speed_mps, 10.25);  // 10.2 to the nearest 0.25
+  EXPECT_DOUBLE_EQ(q.t, 2.0);
+  EXPECT_TRUE(q.valid);
+  // Standing, its noise would dip below zero: a wheel-speed sensor reports no negative speed.
+  spec.noise_mps = 0.05;
+  spec.quantum_mps = 0.0;
+  OdometerSimulator noisy(spec, 7);
+  double sum = 0.0, sum2 = 0.0, lowest = 1.0;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    lowest = std::min(lowest, noisy.sample(k, 0.0, 0.0).speed_mps);
+    const double x = noisy.sample(k, 20.0, 0.0).speed_mps - 20.4;
+    sum += x;
+    sum2 += x * x;
+  }
+  EXPECT_EQ(lowest, 0.0);
+  EXPECT_NEAR(sum / n, 0.0, 0.002);
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.05, 0.002);
 }

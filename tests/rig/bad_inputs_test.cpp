@@ -517,7 +517,7 @@ TEST_F(BadDrives, CsvFilesWhoseNumbersCannotBeMeasurements) {
   expect_refused("dr", spoilt("ldv.csv", header_only), "ldv.csv", ": no valid LDV sample after the alignment");
   const Result r = run_ldvrig("calibrate -q " + spoilt("ldv.csv", header_only).string() + " --out " + at("o.json").string(), scratch());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("ldv.csv: the filter made no update with LDV speeds"));
+  EXPECT_THAT(r.err, HasSubstr("ldv.csv: the filter made no update with the LDV's speeds"));
   EXPECT_FALSE(fs::exists(at("o.json")));
   std::printf("[ bad inputs ] %zu cases for a drive's CSV files\n", n + 2);
 }

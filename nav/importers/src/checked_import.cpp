@@ -78,6 +78,8 @@ void CheckedImport::odometer(const OdometerSample& s) {
   check_as_read(s);
   check_increasing(last_odometer_t_, s.t, "odometer");
   ++counts_.odometer;
+  if (!counts_.first_odometer_t) counts_.first_odometer_t = s.t;
+  counts_.last_odometer_t = s.t;
   out_.odometer(s);
 }
 

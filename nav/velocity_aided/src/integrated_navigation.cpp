@@ -73,10 +73,12 @@ std::vector<OutageScore> score_outages(const NavRunResult& run, const DriveRefer
       const std::optional<PositionError>& e = truth ? row.truth : row.dgps;
       if (!e) continue;
       s.max_horizontal_error_m = std::max(s.max_horizontal_error_m, e->horizontal());
+      if (row.t <= end) s.end_horizontal_error_m = e->horizontal();  // the last epoch inside it
       s.max_altitude_error_m = std::max(s.max_altitude_error_m, std::abs(e->enu.z()));
       ++s.epochs;
     }
     s.error_pct_distance = s.distance_m > 0.0 ? 100.0 * s.max_horizontal_error_m / s.distance_m : 0.0;
+    s.end_error_pct_distance = s.distance_m > 0.0 ? 100.0 * s.end_horizontal_error_m / s.distance_m : 0.0;
     scores.push_back(s);
   }
   return scores;

@@ -151,6 +151,7 @@ nlohmann::json imported_drive_json(const ImportedDrive& d, const std::string& co
   };
   if (d.imu) j["imu"] = imu_spec_json(*d.imu);
   if (d.imu_rate_hz) j["rates_hz"]["imu"] = *d.imu_rate_hz;
+  if (d.odometer_rate_hz) j["rates_hz"]["odometer"] = *d.odometer_rate_hz;
   if (d.gnss_antenna_b) j["gnss"]["antenna_m"] = vec3_json(*d.gnss_antenna_b);
   return j;
 }

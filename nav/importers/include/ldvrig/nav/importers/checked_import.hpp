@@ -18,6 +18,7 @@ namespace ldvrig::nav {
 struct ImportCounts {
   std::size_t imu = 0, gnss = 0, reference = 0, odometer = 0;
   std::optional<double> first_imu_t, last_imu_t;
+  std::optional<double> first_odometer_t, last_odometer_t;
 };
 
 class CheckedImport final : public DriveSink {

@@ -23,6 +23,7 @@ nlohmann::json simulated_drive_json(const nav::ScenarioConfig& config, const nav
 struct ImportedDrive {
   double static_s = 0.0;
   std::optional<double> imu_rate_hz;
+  std::optional<double> odometer_rate_hz;  // where the sources hold a wheel speed: its mean rate
   std::optional<nav::ImuSpec> imu;
   std::optional<nav::Vec3> gnss_antenna_b;
   nlohmann::json import_report;  // generator.import: the format, the sources, what was read and skipped
