@@ -68,16 +68,17 @@ print(f"| heading misalignment [deg] | {o['heading_misalignment_deg']:+.3f} | {o
 for length in (60, 120):
     rows = load(f"outages_{length}.json")["outages"]
     summary[f"outages_{length}"] = rows
-    print(f"\n| {length} s outage at | driven [m] | error at its end [m] | % | worst [m] | % |")
-    print("| ---: | ---: | ---: | ---: | ---: | ---: |")
+    print(f"\n| {length} s outage at | driven [m] | error at its start [m] | at its end [m] | % of the distance | worst [m] | % |")
+    print("| ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     for r in rows:
-        print(f"| {r['start_s']:.0f} | {r['distance_m']:.0f} | {r['end_horizontal_error_m']:.2f} | {r['end_error_pct_distance']:.2f} | "
-              f"{r['max_horizontal_error_m']:.2f} | {r['error_pct_distance']:.2f} |")
-    pct = [r["error_pct_distance"] for r in rows if r["distance_m"] > 50.0]
-    print(f"| worst over the ten | | | | | {max(pct):.2f} (of those driving 50 m or more) |")
+        print(f"| {r['start_s']:.0f} | {r['distance_m']:.0f} | {r['start_horizontal_error_m']:.2f} | {r['end_horizontal_error_m']:.2f} | "
+              f"{r['end_error_pct_distance']:.2f} | {r['max_horizontal_error_m']:.2f} | {r['error_pct_distance']:.2f} |")
+    print(f"| the ten | {sum(r['distance_m'] for r in rows):.0f} | mean {np.mean([r['start_horizontal_error_m'] for r in rows]):.2f} | "
+          f"mean {np.mean([r['end_horizontal_error_m'] for r in rows]):.2f} | worst {max(r['end_error_pct_distance'] for r in rows):.2f} | "
+          f"mean {np.mean([r['max_horizontal_error_m'] for r in rows]):.2f} | worst {max(r['error_pct_distance'] for r in rows):.2f} |")
 
 t_free, e_free, east_free, north_free = errors("gps_free_errors.csv")
-t_dr, e_dr, _, _ = errors("dr_imu_biases_errors.csv")
+t_dr, e_dr, _, _ = errors("dr_errors.csv")
 mech_t, mech_e = [], []
 with open(os.path.join(out, "ins_mech_errors.csv")) as f:
     for row in csv.DictReader(f):
@@ -91,7 +92,7 @@ summary["gps_free"] = {"ldvrig_ins_odometer": ours, "ldvrig_dr": ours_dr, "ins_m
 print(f"\n| GPS-free from {gps_free_from:.0f} s to the end | final [m] | worst [m] | RMS [m] |")
 print("| --- | ---: | ---: | ---: |")
 print(f"| ldvrig: INS and calibrated odometer (navigate, one outage) | {ours['final_m']:.0f} | {ours['max_m']:.0f} | {ours['rms_m']:.0f} |")
-print(f"| ldvrig: gyros and calibrated odometer (dr --imu-biases) | {ours_dr['final_m']:.0f} | {ours_dr['max_m']:.0f} | {ours_dr['rms_m']:.0f} |")
+print(f"| ldvrig: gyros and calibrated odometer (dr) | {ours_dr['final_m']:.0f} | {ours_dr['max_m']:.0f} | {ours_dr['rms_m']:.0f} |")
 print(f"| INS_mech.py (its INS and the OBD-II speed, started on SPAN's state) | {mech['final_m']:.0f} | {mech['max_m']:.0f} | {mech['rms_m']:.0f} |")
 
 # The plot: SPAN's track and ours without GPS; the errors against SPAN over time.

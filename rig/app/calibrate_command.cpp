@@ -261,6 +261,8 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
                   {"ldv_rate_hz", fo.ldv_rate_hz},
                   {"odometer_rate_hz", fo.odometer_rate_hz},
                   {"odometer_noise_mps", fo.odometer_noise_mps},
+                  {"odometer_model_mps_rthz", fo.odometer_model_mps_rthz},
+                  {"odometer_vertical_mps_rthz", fo.odometer_vertical_mps_rthz},
                   {"odometer_pitch_rw_deg_rth", fo.odometer_pitch_rw_deg_rth}};
   const nlohmann::json warnings = observability_warnings(r, a);
   j["warnings"] = warnings;
@@ -342,11 +344,7 @@ void add_calibrate_command(CLI::App& app, const GlobalOptions& global) {
       ->transform(CLI::CheckedTransformer(std::map<std::string, nav::VelocitySensor>{{"ldv", nav::VelocitySensor::ldv},
                                                                                     {"odometer", nav::VelocitySensor::odometer}}))
       ->default_str("ldv");
-  cmd->add_option("--odometer-pitch-rw-deg-rth", a->filter.odometer_pitch_rw_deg_rth,
-                  "How fast the odometer's pitch over the road may wander (the load changing), as a random walk")
-      ->capture_default_str()->check(finite_in(0.0, 10.0));
-  cmd->add_option("--odometer-noise-mps", a->filter.odometer_noise_mps, "The odometer's white speed noise per sample")
-      ->capture_default_str()->check(finite_in(0.0, 10.0));
+  add_odometer_model_options(cmd, a->filter);
   cmd->add_flag("--smoother,!--no-smoother", a->filter.smoother, "Backward Rauch-Tung-Striebel pass: the parameters as the whole drive sees them")->capture_default_str();
   cmd->add_flag("--scale,!--no-scale", a->filter.estimate_scale, "Estimate a common LDV scale factor")->capture_default_str();
   cmd->add_flag("--lever-arm,!--no-lever-arm", a->filter.estimate_lever_arm, "Estimate the IMU-to-LDV lever arm")->capture_default_str();

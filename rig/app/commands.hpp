@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ldvrig/nav/inertial/navigation_run.hpp"
+#include "ldvrig/nav/velocity_aided/ldv_calibration.hpp"
 #include "ldvrig/nav/simulator/scenario.hpp"
 #include "ldvrig/rig/nav_files/drive_metadata.hpp"
 #include "ldvrig/rig/records/result_store.hpp"
@@ -90,6 +91,8 @@ nlohmann::json run_calibration(const std::filesystem::path& drive, const std::fi
 nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<std::filesystem::path>& calib,
                       const std::filesystem::path& out, std::optional<double> static_s, const GlobalOptions& global,
                       bool imu_biases = false, std::optional<nav::VelocitySensor> sensor = std::nullopt);
+// The odometer's noise and model options of calibrate and navigate (ldv_calibration.hpp).
+void add_odometer_model_options(CLI::App* cmd, nav::CalibrationOptions& filter);
 // --velocity-sensor ldv|odometer, and the rule above that picks one where it is not given.
 void add_velocity_sensor_option(CLI::App* cmd, std::optional<nav::VelocitySensor>& sensor);
 nav::VelocitySensor velocity_sensor_for(const std::filesystem::path& drive, std::optional<nav::VelocitySensor> asked,

@@ -7,6 +7,7 @@
 #include "finite_checks.hpp"
 #include "ldvrig/nav/inertial/pure_ins.hpp"
 #include "ldvrig/nav/velocity_aided/dead_reckoning.hpp"
+#include "ldvrig/nav/velocity_aided/ldv_calibration.hpp"
 #include "ldvrig/rig/files/json_file.hpp"
 #include "ldvrig/rig/nav_files/drive_metadata.hpp"
 #include "ldvrig/rig/nav_files/nav_outputs.hpp"
@@ -165,6 +166,22 @@ void add_velocity_sensor_option(CLI::App* cmd, std::optional<nav::VelocitySensor
                   "the LDV where the drive has ldv.csv, else the odometer")
       ->transform(CLI::CheckedTransformer(std::map<std::string, nav::VelocitySensor>{{"ldv", nav::VelocitySensor::ldv},
                                                                                     {"odometer", nav::VelocitySensor::odometer}}));
+}
+
+void add_odometer_model_options(CLI::App* cmd, nav::CalibrationOptions& filter) {
+  const std::string g = "Odometer model (with --velocity-sensor odometer)";
+  cmd->add_option("--odometer-noise-mps", filter.odometer_noise_mps,
+                  "The odometer's white speed noise per sample (a speed in steps of 1 km/h: 0.08)")
+      ->group(g)->capture_default_str()->check(finite_in(0.0, 10.0));
+  cmd->add_option("--odometer-model-mps-rthz", filter.odometer_model_mps_rthz,
+                  "What the odometer's model misses across the ground (slip, a late speed), as velocity white noise")
+      ->group(g)->capture_default_str()->check(finite_in(0.0, 10.0));
+  cmd->add_option("--odometer-vertical-mps-rthz", filter.odometer_vertical_mps_rthz,
+                  "What it misses upwards (the body pitching over the road), as velocity white noise")
+      ->group(g)->capture_default_str()->check(finite_in(0.0, 10.0));
+  cmd->add_option("--odometer-pitch-rw-deg-rth", filter.odometer_pitch_rw_deg_rth,
+                  "How fast the odometer's pitch over the road may wander (the load changing), as a random walk")
+      ->group(g)->capture_default_str()->check(finite_in(0.0, 10.0));
 }
 
 void add_drive_options(CLI::App* cmd, std::filesystem::path& drive, std::filesystem::path& out,

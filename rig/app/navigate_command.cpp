@@ -24,6 +24,7 @@ struct NavigateArgs {
   std::optional<double> static_s;
   double gnss_latency_s = 0.0, gnss_correlation_s = 0.0;
   std::optional<nav::VelocitySensor> sensor;
+  nav::CalibrationOptions filter;  // the odometer's model options
 };
 
 nlohmann::json outage_json(const nav::OutageScore& s) {
@@ -33,6 +34,7 @@ nlohmann::json outage_json(const nav::OutageScore& s) {
           {"max_horizontal_error_m", s.max_horizontal_error_m},
           {"max_altitude_error_m", s.max_altitude_error_m},
           {"error_pct_distance", s.error_pct_distance},
+          {"start_horizontal_error_m", s.start_horizontal_error_m},
           {"end_horizontal_error_m", s.end_horizontal_error_m},
           {"end_error_pct_distance", s.end_error_pct_distance},
           {"against", s.against_truth ? "truth" : "DGPS"},
@@ -42,7 +44,7 @@ nlohmann::json outage_json(const nav::OutageScore& s) {
 void navigate(const NavigateArgs& a, const GlobalOptions& global) {
   const rig::DriveInfo info = rig::read_drive_info(a.drive);
   const nav::NavRunOptions run = run_options(info, a.static_s);
-  nav::CalibrationOptions fo;
+  nav::CalibrationOptions fo = a.filter;
   fo.theta_d = info.theta_d;
   fo.ldv_rate_hz = info.ldv_rate_hz;
   fo.gnss_latency_s = a.gnss_latency_s;
@@ -128,13 +130,17 @@ void add_navigate_command(CLI::App& app, const GlobalOptions& global) {
       "DGPS/INS/LDV (or odometer) integrated navigation over a drive: the calibration filter as the navigator, with\n"
       "the sensor's parameters held at --calib's (else estimated online), bridging each DGPS outage (--outage, and the\n"
       "drive's own gaps in gnss.csv) with the INS and the LDV or the odometer. Writes OUT (JSON: the solution's summary and `outages`: start_s,\n"
-      "duration_s, distance_m, max_horizontal_error_m, max_altitude_error_m, error_pct_distance, end_horizontal_error_m,\n"
+      "duration_s, distance_m, max_horizontal_error_m, max_altitude_error_m, error_pct_distance, start_ and\n"
+      "end_horizontal_error_m, "
       "end_error_pct_distance, against the truth "
       "where the drive has it, else the DGPS) and its error series as <stem>_errors.csv beside it.");
   add_drive_options(cmd, a->drive, a->out, a->static_s, "nav.json to write");
   cmd->add_option("--calib", a->calib, "calib.json whose parameters to hold (the LDV's from `ldvrig calibrate` or a FAT, or an odometer's)")
       ->check(CLI::ExistingFile);
   add_velocity_sensor_option(cmd, a->sensor);
+  add_odometer_model_options(cmd, a->filter);
+  cmd->add_option("--gate-sigma", a->filter.gate_sigma, "Innovation gate, as a normal sigma turned into a chi-square quantile")
+      ->capture_default_str()->check(kFinitePositive);
   cmd->add_option("--gnss-latency-s", a->gnss_latency_s, "How late the receiver tags its fixes: a fix tagged t holds the position of t minus this")
       ->capture_default_str()->check(finite_in(0.0, 1.0));
   cmd->add_option("--gnss-correlation-s", a->gnss_correlation_s,

@@ -73,6 +73,7 @@ std::vector<OutageScore> score_outages(const NavRunResult& run, const DriveRefer
       const std::optional<PositionError>& e = truth ? row.truth : row.dgps;
       if (!e) continue;
       s.max_horizontal_error_m = std::max(s.max_horizontal_error_m, e->horizontal());
+      if (s.epochs == 0) s.start_horizontal_error_m = e->horizontal();  // what the outage began with
       if (row.t <= end) s.end_horizontal_error_m = e->horizontal();  // the last epoch inside it
       s.max_altitude_error_m = std::max(s.max_altitude_error_m, std::abs(e->enu.z()));
       ++s.epochs;

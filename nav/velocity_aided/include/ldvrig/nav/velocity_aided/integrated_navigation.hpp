@@ -25,6 +25,7 @@ struct OutageScore {
   double max_horizontal_error_m = 0.0;   // over the outage and the first second after it
   double max_altitude_error_m = 0.0;
   double error_pct_distance = 0.0;       // max horizontal error over the distance, in %
+  double start_horizontal_error_m = 0.0; // at its first reference epoch: the solution's error before it
   double end_horizontal_error_m = 0.0;   // at the outage's last reference epoch
   double end_error_pct_distance = 0.0;   // that over the distance, in %
   bool against_truth = false;
