@@ -78,7 +78,7 @@ for length in (60, 120):
           f"mean {np.mean([r['max_horizontal_error_m'] for r in rows]):.2f} | worst {max(r['error_pct_distance'] for r in rows):.2f} |")
 
 t_free, e_free, east_free, north_free = errors("gps_free_errors.csv")
-t_dr, e_dr, _, _ = errors("dr_errors.csv")
+t_dr, e_dr, east_dr, north_dr = errors("dr_errors.csv")
 mech_t, mech_e = [], []
 with open(os.path.join(out, "ins_mech_errors.csv")) as f:
     for row in csv.DictReader(f):
@@ -110,6 +110,10 @@ fig, (a1, a2) = plt.subplots(1, 2, figsize=(13, 5.5))
 a1.plot(ref_e / 1000, ref_n / 1000, "k-", lw=1, label="SPAN reference")
 keep = t_free >= gps_free_from
 a1.plot((at[0] + east_free)[keep] / 1000, (at[1] + north_free)[keep] / 1000, "C0-", lw=1, label="ldvrig INS + calibrated odometer, no GPS")
+keep_dr_track = t_dr >= gps_free_from
+at_dr = np.interp(t_dr, ref[:, 0], ref_e), np.interp(t_dr, ref[:, 0], ref_n)
+a1.plot((at_dr[0] + east_dr)[keep_dr_track] / 1000, (at_dr[1] + north_dr)[keep_dr_track] / 1000, "C2-", lw=1,
+        label="ldvrig gyros + calibrated odometer (dr), no GPS")
 a1.set_xlabel("east [km]"); a1.set_ylabel("north [km]"); a1.set_aspect("equal"); a1.legend(loc="best", fontsize=8)
 a1.set_title("Kingston 2008: the track")
 a2.semilogy(t_free[keep] - gps_free_from, np.maximum(e_free[keep], 1e-2), "C0-", lw=1, label="ldvrig INS + odometer (navigate)")

@@ -123,6 +123,12 @@ if(NOT LDVRIG_SANITIZE AND NOT LDVRIG_FUZZ)
     COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/station_page_test.py $<TARGET_FILE:ldvrig>
             ${CMAKE_CURRENT_SOURCE_DIR}/rig/plans/fat-quick.toml ${CMAKE_CURRENT_BINARY_DIR}/station-page)
   set_tests_properties(StationPage.AnOperatorRunsToPassAbortsSeesAFailAfterARestartIsAskedAgainAfterIdleAndCannotStartWithTheGuardOpen PROPERTIES TIMEOUT 600)
+  # The Kingston drive's figures (scripts/real-drive.sh, beside INS_mech.py) within coarse bounds:
+  # release only (the same code runs under the sanitizers in the nav and CLI tests).
+  add_test(NAME KingstonDrive.TheFiguresOfTheRealDriveScriptHoldTheirCoarseBounds
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/real_drive/kingston_figures_test.py $<TARGET_FILE:ldvrig>
+            ${CMAKE_CURRENT_BINARY_DIR}/real-drive)
+  set_tests_properties(KingstonDrive.TheFiguresOfTheRealDriveScriptHoldTheirCoarseBounds PROPERTIES TIMEOUT 600)
 endif()
 
 # The installed program and its data, from a fresh prefix (tests/install/install_test.sh).
