@@ -212,13 +212,7 @@ nlohmann::json calibrate(const CalibrateArgs& a, const GlobalOptions& global) {
   // The serial is the LDV's: an odometer's calibration is the vehicle's.
   const std::optional<std::string> serial = odometer ? std::nullopt : a.serial ? a.serial : info.ldv_serial;
   const nav::NavRunOptions run = run_options(info, a.static_s);
-  nav::CalibrationOptions fo = a.filter;
-  fo.theta_d = info.theta_d;
-  fo.ldv_rate_hz = info.ldv_rate_hz;
-  fo.odometer_rate_hz = info.odometer_rate_hz;
-  fo.gnss_antenna_b = info.gnss_antenna_b;
-  fo.no_slip_point_b = info.no_slip_point_b;
-  fo.imu = run.alignment.imu;
+  const nav::CalibrationOptions fo = filter_options_for(info, run, a.filter);
   auto result = std::make_shared<nav::CalibrationResult>();
   rig::ProgressBar bar("calibrate", !global.quiet);
   const nav::NavRunResult nr = nav::run_navigation(a.drive, run, nav::ldv_calibration_navigator(a.drive, fo, result),
@@ -341,8 +335,7 @@ void add_calibrate_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--velocity-sensor", a->filter.sensor,
                   "Whose calibration: ldv (ldv.csv: phi_mz, dtheta1, dtheta2) or odometer (odo.csv, a wheel-speed sensor:\n"
                   "its scale factor and its pitch and heading misalignments, with the non-holonomic constraints)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, nav::VelocitySensor>{{"ldv", nav::VelocitySensor::ldv},
-                                                                                    {"odometer", nav::VelocitySensor::odometer}}))
+      ->transform(CLI::CheckedTransformer(velocity_sensor_names()))
       ->default_str("ldv");
   add_odometer_model_options(cmd, a->filter);
   cmd->add_flag("--smoother,!--no-smoother", a->filter.smoother, "Backward Rauch-Tung-Striebel pass: the parameters as the whole drive sees them")->capture_default_str();

@@ -2,6 +2,7 @@
 // The subcommands of ldvrig. Each add_* registers its subcommand and the work it runs; the
 // run_* functions are shared between commands (the paper reproduction runs the others).
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -69,6 +70,9 @@ nlohmann::json run_sim_drive(const nav::ScenarioConfig& config, const std::files
 // What every navigation run over a drive shares: its options from drive.json (or --static-s), and
 // its output (out as JSON, the error series beside it) with the one-line summary.
 nav::NavRunOptions run_options(const rig::DriveInfo& info, std::optional<double> static_s);
+// The calibration filter's options as the command line gave them, completed from drive.json
+// (the LDV's design and rate, the odometer's rate, the antenna, the no-slip point, the IMU's sheet).
+nav::CalibrationOptions filter_options_for(const rig::DriveInfo& info, const nav::NavRunOptions& run, nav::CalibrationOptions filter);
 // Notes on stderr of what the run met (nav_run_json's): a static period that moved, IMU gaps.
 void print_run_notes(const nlohmann::json& nav_run);
 nlohmann::json finish_nav_output(nlohmann::json j, const nav::NavRunResult& r, const std::filesystem::path& out);
@@ -95,6 +99,7 @@ nlohmann::json run_dr(const std::filesystem::path& drive, const std::optional<st
 void add_odometer_model_options(CLI::App* cmd, nav::CalibrationOptions& filter);
 // --velocity-sensor ldv|odometer, and the rule above that picks one where it is not given.
 void add_velocity_sensor_option(CLI::App* cmd, std::optional<nav::VelocitySensor>& sensor);
+const std::map<std::string, nav::VelocitySensor>& velocity_sensor_names();  // "ldv", "odometer"
 nav::VelocitySensor velocity_sensor_for(const std::filesystem::path& drive, std::optional<nav::VelocitySensor> asked,
                                         const std::optional<rig::CalibrationFile>& calib);
 

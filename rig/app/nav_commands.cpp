@@ -34,6 +34,16 @@ nav::NavRunOptions run_options(const rig::DriveInfo& info, std::optional<double>
   return o;
 }
 
+nav::CalibrationOptions filter_options_for(const rig::DriveInfo& info, const nav::NavRunOptions& run, nav::CalibrationOptions filter) {
+  filter.theta_d = info.theta_d;
+  filter.ldv_rate_hz = info.ldv_rate_hz;
+  filter.odometer_rate_hz = info.odometer_rate_hz;
+  filter.gnss_antenna_b = info.gnss_antenna_b;
+  filter.no_slip_point_b = info.no_slip_point_b;
+  filter.imu = run.alignment.imu;
+  return filter;
+}
+
 nlohmann::json finish_nav_output(nlohmann::json j, const nav::NavRunResult& r, const std::filesystem::path& out) {
   const std::filesystem::path csv = rig::series_path_for(out);
   j["series_csv"] = csv.filename().string();
@@ -164,8 +174,13 @@ void add_velocity_sensor_option(CLI::App* cmd, std::optional<nav::VelocitySensor
   cmd->add_option("--velocity-sensor", sensor,
                   "Whose speeds: ldv (ldv.csv) or odometer (odo.csv, a wheel-speed sensor). Default: --calib's sensor, else\n"
                   "the LDV where the drive has ldv.csv, else the odometer")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, nav::VelocitySensor>{{"ldv", nav::VelocitySensor::ldv},
-                                                                                    {"odometer", nav::VelocitySensor::odometer}}));
+      ->transform(CLI::CheckedTransformer(velocity_sensor_names()));
+}
+
+const std::map<std::string, nav::VelocitySensor>& velocity_sensor_names() {
+  static const std::map<std::string, nav::VelocitySensor> names{{std::string(nav::sensor_name(nav::VelocitySensor::ldv)), nav::VelocitySensor::ldv},
+                                                                {std::string(nav::sensor_name(nav::VelocitySensor::odometer)), nav::VelocitySensor::odometer}};
+  return names;
 }
 
 void add_odometer_model_options(CLI::App* cmd, nav::CalibrationOptions& filter) {

@@ -44,15 +44,9 @@ nlohmann::json outage_json(const nav::OutageScore& s) {
 void navigate(const NavigateArgs& a, const GlobalOptions& global) {
   const rig::DriveInfo info = rig::read_drive_info(a.drive);
   const nav::NavRunOptions run = run_options(info, a.static_s);
-  nav::CalibrationOptions fo = a.filter;
-  fo.theta_d = info.theta_d;
-  fo.ldv_rate_hz = info.ldv_rate_hz;
+  nav::CalibrationOptions fo = filter_options_for(info, run, a.filter);
   fo.gnss_latency_s = a.gnss_latency_s;
   fo.gnss_correlation_s = a.gnss_correlation_s;
-  fo.gnss_antenna_b = info.gnss_antenna_b;
-  fo.no_slip_point_b = info.no_slip_point_b;
-  fo.imu = run.alignment.imu;
-  fo.odometer_rate_hz = info.odometer_rate_hz;
   std::optional<rig::CalibrationFile> calib;
   if (a.calib) calib.emplace(*a.calib);
   fo.sensor = velocity_sensor_for(a.drive, a.sensor, calib);

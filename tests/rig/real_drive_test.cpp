@@ -34,6 +34,7 @@ TEST(KingstonDrive, TheAlignmentOnTheImusDataSheetAgreesWithSpanWithinThreeSigma
   const nlohmann::json info = json_at(drive / "drive.json");
   EXPECT_NEAR(info["static_s"].get<double>(), 526.0, 10.0);  // the car stood for about 526 s, found from the IMU
   EXPECT_EQ(info["rates_hz"]["imu"], 10.0);
+  EXPECT_EQ(info["rates_hz"]["odometer"], 1.0);  // its mean rate, at which a calibration integrates its noise
   EXPECT_EQ(info["generator"]["import"]["records"]["odometer"], 3532);  // the OBD-II speed at 1 Hz
 
   const Result ins = run_ldvrig("-q ins " + drive.string() + " --out " + (scratch.path() / "ins.json").string(), scratch.path());
